@@ -5,4 +5,5 @@ pub mod modes;
 pub mod orient;
 pub mod performance;
 pub mod rocket;
+pub mod round_earth;
 pub mod trim;

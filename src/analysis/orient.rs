@@ -526,6 +526,7 @@ use crate::integrate::{Direction, Event};
 use crate::physics::aero::Controls;
 use crate::physics::eom::{Eom, EomError, State, N_STATE};
 use crate::physics::rigid_body::{quat_dot_stabilised, QUAT_NORM_GAIN_PER_S};
+use crate::physics::turbulence::{AirDisturbance, Disturbance};
 
 /// Control deflections against time for a 6-DOF run: linear between rows, held before the
 /// first row and after the last. Two consecutive rows may share a time: the controls then
@@ -683,13 +684,17 @@ fn six_sample(
     x: &State,
     c: &Controls,
     dt_k: f64,
+    air_motion: Option<&AirDisturbance>,
 ) -> Result<SixDofSample, EomError> {
     let mut x = *x;
     let qn = Vector4::new(x[6], x[7], x[8], x[9]).norm();
     for k in 6..10 {
         x[k] /= qn;
     }
-    let ev = eom.evaluate(&x, c, dt_k)?;
+    let ev = match air_motion {
+        Some(d) => eom.evaluate_in_air(&x, c, dt_k, d)?,
+        None => eom.evaluate(&x, c, dt_k)?,
+    };
     let (phi, theta, psi) = euler321_from_quat(&Vector4::new(x[6], x[7], x[8], x[9]));
     Ok(SixDofSample {
         t_s: t,
@@ -753,6 +758,103 @@ impl SixAcc {
     }
 }
 
+/// What a 6-DOF flight integrates: the flat-Earth equations of `physics::eom` or the
+/// round-Earth ones of `physics::eom_ecef`, both 13 states. The phase loop
+/// ([`fly`]) is shared.
+pub(crate) trait SixDofModel {
+    /// The output sample; its flat-compatible part feeds the summary.
+    type Sample: AsRef<SixDofSample>;
+    /// ẋ at time t under controls c (the quaternion rate norm-stabilised).
+    fn derivative(&self, t: f64, x: &State, c: &Controls) -> Result<State, EomError>;
+    /// The output sample at time t.
+    fn sample(&self, t: f64, x: &State, c: &Controls) -> Result<Self::Sample, EomError>;
+    /// Altitude of the ground-contact event, m.
+    fn altitude_m(&self, x: &State) -> f64;
+    /// The air's motion (turbulence, gusts), if any.
+    fn disturbance(&self) -> Option<&Disturbance> {
+        None
+    }
+    /// Times in (0, duration) the integration must stop at: the kinks of the air's motion.
+    fn breakpoints(&self, duration_s: f64) -> Vec<f64> {
+        self.disturbance()
+            .map_or_else(Vec::new, |d| d.breakpoints(duration_s))
+    }
+}
+
+impl AsRef<SixDofSample> for SixDofSample {
+    fn as_ref(&self) -> &SixDofSample {
+        self
+    }
+}
+
+/// The flat-Earth model: `Eom` at ISA + ΔT, optionally in moving air.
+struct FlatModel<'a> {
+    eom: &'a Eom,
+    dt_k: f64,
+    disturbance: Option<&'a Disturbance>,
+}
+
+impl FlatModel<'_> {
+    fn air(&self, t: f64, x: &State) -> Option<AirDisturbance> {
+        self.disturbance.map(|d| {
+            d.at(
+                t,
+                &crate::physics::eom::dcm_body_from_ned(&Vector4::new(x[6], x[7], x[8], x[9])),
+            )
+        })
+    }
+}
+
+impl SixDofModel for FlatModel<'_> {
+    type Sample = SixDofSample;
+    fn derivative(&self, t: f64, x: &State, c: &Controls) -> Result<State, EomError> {
+        let mut d = match self.air(t, x) {
+            Some(a) => self.eom.evaluate_in_air(x, c, self.dt_k, &a)?.x_dot,
+            None => self.eom.derivative(x, c, self.dt_k)?,
+        };
+        // Norm-stabilised quaternion kinematics (as in the rotational mode).
+        let q = Vector4::new(x[6], x[7], x[8], x[9]);
+        let w = Vector3::new(x[3], x[4], x[5]);
+        let qd = quat_dot_stabilised(&q, &w, QUAT_NORM_GAIN_PER_S);
+        for k in 0..4 {
+            d[6 + k] = qd[k];
+        }
+        Ok(d)
+    }
+    fn sample(&self, t: f64, x: &State, c: &Controls) -> Result<SixDofSample, EomError> {
+        six_sample(self.eom, t, x, c, self.dt_k, self.air(t, x).as_ref())
+    }
+    fn altitude_m(&self, x: &State) -> f64 {
+        -x[12]
+    }
+    fn disturbance(&self) -> Option<&Disturbance> {
+        self.disturbance
+    }
+}
+
+/// The flat-Earth state x turned by `dpsi_rad` about the NED vertical (its heading ψ
+/// increased): body velocity and rates unchanged, the attitude's ψ + dψ. Used to fly a
+/// level trim (trimmed heading north) on another heading.
+pub fn turn_heading(x: &State, dpsi_rad: f64) -> State {
+    let (phi, theta, psi) = euler321_from_quat(&Vector4::new(x[6], x[7], x[8], x[9]));
+    let q = quat_from_euler321(phi, theta, psi + dpsi_rad);
+    let mut y = *x;
+    for k in 0..4 {
+        y[6 + k] = q[k];
+    }
+    y
+}
+
+/// The time-dependent inputs of a 6-DOF run, common to the flat and round Earths.
+pub(crate) struct RunSettings<'a> {
+    pub x0: State,
+    pub controls: Controls,
+    pub schedule: Option<&'a ControlSchedule>,
+    pub duration_s: f64,
+    pub output_dt_s: f64,
+    pub tolerances: Tolerances,
+}
+
 /// Integrate the 6-DOF equations of `eom` under fixed controls or a control schedule;
 /// stops at ground contact (a terminal event on altitude). `on_sample` sees t = 0, dt,
 /// 2dt, … and the end (the duration or the ground contact), once each.
@@ -761,43 +863,86 @@ pub fn simulate_six_dof(
     cfg: &SixDofConfig,
     on_sample: &mut dyn FnMut(&SixDofSample),
 ) -> Result<SixDofResult, OrientError> {
-    if !(cfg.duration_s.is_finite() && cfg.duration_s > 0.0) {
+    simulate_six_dof_in_air(eom, cfg, None, on_sample)
+}
+
+/// [`simulate_six_dof`] in moving air: continuous turbulence and/or a discrete gust
+/// (`physics::turbulence`); `None` is still air, exactly [`simulate_six_dof`].
+pub fn simulate_six_dof_in_air(
+    eom: &Eom,
+    cfg: &SixDofConfig,
+    disturbance: Option<&Disturbance>,
+    on_sample: &mut dyn FnMut(&SixDofSample),
+) -> Result<SixDofResult, OrientError> {
+    let model = FlatModel {
+        eom,
+        dt_k: cfg.temperature_offset_k,
+        disturbance,
+    };
+    let run = RunSettings {
+        x0: cfg.x0,
+        controls: cfg.controls,
+        schedule: cfg.schedule.as_ref(),
+        duration_s: cfg.duration_s,
+        output_dt_s: cfg.output_dt_s,
+        tolerances: cfg.tolerances,
+    };
+    fly(&model, &run, on_sample)
+}
+
+/// The phase loop of every 6-DOF run: integrate `model` from `run.x0` phase by phase
+/// between the control schedule's rows, output on the grid t = 0, dt, 2dt, …, stop at the
+/// duration or at ground contact.
+pub(crate) fn fly<M: SixDofModel>(
+    model: &M,
+    run: &RunSettings,
+    on_sample: &mut dyn FnMut(&M::Sample),
+) -> Result<SixDofResult, OrientError> {
+    if !(run.duration_s.is_finite() && run.duration_s > 0.0) {
         return Err(OrientError::Input(format!(
             "the duration must be positive (got {} s)",
-            cfg.duration_s
+            run.duration_s
         )));
     }
-    if !(cfg.output_dt_s.is_finite() && cfg.output_dt_s > 0.0) {
+    if !(run.output_dt_s.is_finite() && run.output_dt_s > 0.0) {
         return Err(OrientError::Input(format!(
             "the output interval must be positive (got {} s)",
-            cfg.output_dt_s
+            run.output_dt_s
         )));
     }
-    let dt_k = cfg.temperature_offset_k;
-    let sched = cfg.schedule.as_ref();
+    let sched = run.schedule;
     let controls_at = |seg: usize, t: f64| match sched {
         Some(s) => s.eval_in_segment(seg, t),
-        None => cfg.controls,
+        None => run.controls,
     };
     let eom_err = |e: EomError| OrientError::Input(format!("at the initial state: {e}"));
-    let c0 = sched.map_or(cfg.controls, |s| s.eval(0.0));
-    let initial = six_sample(eom, 0.0, &cfg.x0, &c0, dt_k).map_err(eom_err)?;
+    let c0 = sched.map_or(run.controls, |s| s.eval(0.0));
+    let initial = model.sample(0.0, &run.x0, &c0).map_err(eom_err)?;
     on_sample(&initial);
+    let initial = *initial.as_ref();
     let mut acc = SixAcc::new(&initial);
 
-    // Phase boundaries: the schedule's distinct row times strictly inside (0, duration).
+    // Phase boundaries: the schedule's distinct row times strictly inside (0, duration),
+    // and the model's breakpoints (the air's kinks; none in still air).
     let mut bounds = vec![0.0];
     if let Some(s) = sched {
         for &t in s.times_s() {
-            if t > 0.0 && t < cfg.duration_s && bounds.last() != Some(&t) {
+            if t > 0.0 && t < run.duration_s && bounds.last() != Some(&t) {
                 bounds.push(t);
             }
         }
     }
-    bounds.push(cfg.duration_s);
+    let kinks = model.breakpoints(run.duration_s);
+    let split_at_kinks = !kinks.is_empty();
+    if split_at_kinks {
+        bounds.extend(kinks);
+        bounds.sort_by(f64::total_cmp);
+        bounds.dedup();
+    }
+    bounds.push(run.duration_s);
 
     let mut stats = Stats::default();
-    let mut x = cfg.x0;
+    let mut x = run.x0;
     let mut ground_contact_s = None;
     let mut phases = 0;
     for w in bounds.windows(2) {
@@ -808,17 +953,8 @@ pub fn simulate_six_dof(
         let mut sample_err: Option<EomError> = None;
         let mut rhs_err: Option<EomError> = None;
         let mut rhs = |t: f64, x: &SVector<f64, N_STATE>| -> SVector<f64, N_STATE> {
-            match eom.derivative(x, &controls_at(seg, t), dt_k) {
-                Ok(mut d) => {
-                    // Norm-stabilised quaternion kinematics (as in the rotational mode).
-                    let q = Vector4::new(x[6], x[7], x[8], x[9]);
-                    let w = Vector3::new(x[3], x[4], x[5]);
-                    let qd = quat_dot_stabilised(&q, &w, QUAT_NORM_GAIN_PER_S);
-                    for k in 0..4 {
-                        d[6 + k] = qd[k];
-                    }
-                    d
-                }
+            match model.derivative(t, x, &controls_at(seg, t)) {
+                Ok(d) => d,
                 Err(e) => {
                     rhs_err.get_or_insert(e);
                     SVector::<f64, N_STATE>::repeat(f64::NAN)
@@ -829,30 +965,39 @@ pub fn simulate_six_dof(
             "ground",
             Direction::Falling,
             true,
-            |_t, x: &State| -x[12],
+            |_t, x: &State| model.altitude_m(x),
         )];
         // Samples report the controls right-continuously (the new value at a step).
-        let sample_controls = |t: f64| sched.map_or(cfg.controls, |s| s.eval(t));
-        let mut observer =
-            |t: f64, x: &State| match six_sample(eom, t, x, &sample_controls(t), dt_k) {
-                Ok(s) => {
-                    acc.add(&s);
-                    on_sample(&s);
-                }
-                Err(e) => {
-                    sample_err.get_or_insert(e);
-                }
-            };
+        let sample_controls = |t: f64| sched.map_or(run.controls, |s| s.eval(t));
+        let mut observer = |t: f64, x: &State| match model.sample(t, x, &sample_controls(t)) {
+            Ok(s) => {
+                acc.add(s.as_ref());
+                on_sample(&s);
+            }
+            Err(e) => {
+                sample_err.get_or_insert(e);
+            }
+        };
+        // A short phase between two kinks of the air's motion is smooth: try it in one step
+        // (a longer one, or any phase in still air, starts with Hairer's step selection).
+        let tol = if split_at_kinks && run.tolerances.h_init.is_none() && b - a <= 0.1 {
+            Tolerances {
+                h_init: Some(b - a),
+                ..run.tolerances
+            }
+        } else {
+            run.tolerances
+        };
         let sol = dopri5(
             &mut rhs,
             a,
             x,
             b,
-            &cfg.tolerances,
+            &tol,
             &mut events,
             Output::Grid {
                 origin: 0.0,
-                dt: cfg.output_dt_s,
+                dt: run.output_dt_s,
             },
             &mut observer,
         );
@@ -872,18 +1017,13 @@ pub fn simulate_six_dof(
         stats.rejected += sol.stats.rejected;
         stats.rhs_evals += sol.stats.rhs_evals;
         x = sol.y;
-        let end = sol.terminated_by.is_some() || b == cfg.duration_s;
+        let end = sol.terminated_by.is_some() || b == run.duration_s;
         if end && acc.last.t_s != sol.t {
             // The end (duration or ground contact) is off the output grid: emit it too.
-            let s = six_sample(
-                eom,
-                sol.t,
-                &x,
-                &sched.map_or(cfg.controls, |s| s.eval(sol.t)),
-                dt_k,
-            )
-            .map_err(|e| OrientError::Numerical6(e.to_string()))?;
-            acc.add(&s);
+            let s = model
+                .sample(sol.t, &x, &sched.map_or(run.controls, |s| s.eval(sol.t)))
+                .map_err(|e| OrientError::Numerical6(e.to_string()))?;
+            acc.add(s.as_ref());
             on_sample(&s);
         }
         if sol.terminated_by.is_some() {

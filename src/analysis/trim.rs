@@ -1270,6 +1270,9 @@ pub(crate) mod test_aircraft {
                 gamma_rad: 0.0,
                 bank_rad: 0.0,
                 temperature_offset_k: 0.0,
+                latitude_rad: 0.0,
+                longitude_rad: 0.0,
+                heading_rad: 0.0,
             },
             aero: AeroModel::Derivatives(Box::new(d)),
             propulsion: Propulsion {

@@ -18,6 +18,38 @@ use nalgebra::{Matrix3, Vector3};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// `--earth`: the Earth model of `--six-dof`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Default)]
+pub enum EarthArg {
+    /// Flat, non-rotating Earth, constant g0 (NED position).
+    #[default]
+    Flat,
+    /// Sphere of the WGS-84 authalic radius, gravitation GM/r², rotating at ω_E.
+    Sphere,
+    /// WGS-84 ellipsoid with J2 gravitation, rotating at ω_E.
+    Wgs84,
+}
+
+/// `--turbulence`: MIL-F-8785C severity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TurbulenceArg {
+    /// Probability of exceedance 1e-2 (W20 = 15 kt at low altitude).
+    Light,
+    /// 1e-3 (W20 = 30 kt).
+    Moderate,
+    /// 1e-5 (W20 = 45 kt).
+    Severe,
+}
+
+/// `--turbulence-model`: the spectral form.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TurbulenceModelArg {
+    /// Dryden (rational spectra; the default).
+    Dryden,
+    /// von Kármán (MIL-HDBK-1797's rational approximations).
+    Vonkarman,
+}
+
 /// Interpolation of `--torque-file` rows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Default)]
 pub enum InterpArg {
@@ -117,6 +149,44 @@ pub struct Args {
     /// Rudder (as --elevator).
     #[arg(long, allow_hyphen_values = true)]
     pub rudder: Option<String>,
+    /// --six-dof: the Earth model. `sphere` and `wgs84` propagate in ECEF and print
+    /// latitude/longitude; the start point is [condition] latitude/longitude (or the flags).
+    #[arg(long, value_enum, default_value_t = EarthArg::Flat, requires = "six_dof")]
+    pub earth: EarthArg,
+    /// --earth sphere|wgs84: do not rotate the Earth (ECEF is then inertial).
+    #[arg(long, requires = "six_dof")]
+    pub no_earth_rotation: bool,
+    /// --earth sphere|wgs84: geodetic latitude of the start, e.g. "37.6 deg" (default: the
+    /// vehicle's [condition] latitude, else 0).
+    #[arg(long, allow_hyphen_values = true, requires = "six_dof")]
+    pub latitude: Option<String>,
+    /// --earth sphere|wgs84: longitude of the start, e.g. "-122.4 deg".
+    #[arg(long, allow_hyphen_values = true, requires = "six_dof")]
+    pub longitude: Option<String>,
+    /// --six-dof: true heading of the initial flight direction, e.g. "45 deg" (default: the
+    /// vehicle's [condition] heading, else 0 = north).
+    #[arg(long, allow_hyphen_values = true, requires = "six_dof")]
+    pub heading: Option<String>,
+    /// --six-dof: continuous turbulence of MIL-F-8785C, intensities and scale lengths at
+    /// the start altitude (none without the flag).
+    #[arg(long, value_enum, requires = "six_dof")]
+    pub turbulence: Option<TurbulenceArg>,
+    /// --turbulence: the spectral form (default dryden).
+    #[arg(long, value_enum, requires = "turbulence")]
+    pub turbulence_model: Option<TurbulenceModelArg>,
+    /// --turbulence: seed of the white noise, default 1 (the same seed gives the same
+    /// record on every machine).
+    #[arg(long, requires = "turbulence")]
+    pub seed: Option<u64>,
+    /// --six-dof: a 1−cos discrete gust "AXIS,AMPLITUDE,LENGTH,START" along body u, v or w,
+    /// e.g. "w,5 m/s,100 m,2 s" (MIL-F-8785C §3.7.3; rises over LENGTH, then holds).
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "AXIS,AMPLITUDE,LENGTH,START",
+        requires = "six_dof"
+    )]
+    pub gust: Option<String>,
     #[command(flatten)]
     pub output: OutputArgs,
     // --plot: p, q, r and φ, θ, ψ against time (with --six-dof also α, β, airspeed,
@@ -1012,11 +1082,181 @@ fn render_csv(r: &OrientResult) -> String {
 /// `orient --six-dof`.
 mod six_dof {
     use super::*;
-    use crate::analysis::orient::{simulate_six_dof, SixDofConfig, SixDofResult, SixDofSample};
+    use crate::analysis::orient::{
+        simulate_six_dof_in_air, SixDofConfig, SixDofResult, SixDofSample,
+    };
+    use crate::analysis::round_earth::{
+        earth_eom, initial_from_flat, simulate_earth, EarthFlightConfig, EarthSample,
+    };
     use crate::analysis::trim::{TrimCondition, TrimError, TrimRequest, Trimmer};
     use crate::model::AirspeedSpec;
     use crate::physics::atmosphere;
+    use crate::physics::earth::{Earth, Geodetic};
     use crate::physics::eom::Eom;
+    use crate::physics::turbulence::{
+        mil_f_8785c_params, DiscreteGust, Disturbance, Severity, TurbulenceAxes, TurbulenceField,
+        TurbulenceForm, TurbulenceSpec,
+    };
+
+    /// Columns added to the history on a round Earth.
+    const GEODETIC_COLUMNS: &str = "lat_deg,lon_deg";
+
+    fn geodetic_row(s: &EarthSample) -> String {
+        format!(
+            "{},{}",
+            s.geodetic.latitude_rad.to_degrees(),
+            s.geodetic.longitude_rad.to_degrees()
+        )
+    }
+
+    /// `--earth` (with `--no-earth-rotation`): `None` for the flat Earth.
+    fn earth_model(args: &Args) -> Result<Option<Earth>, CliError> {
+        let e = match args.earth {
+            EarthArg::Flat => {
+                for (flag, given) in [
+                    ("--no-earth-rotation", args.no_earth_rotation),
+                    ("--latitude", args.latitude.is_some()),
+                    ("--longitude", args.longitude.is_some()),
+                ] {
+                    if given {
+                        return Err(CliError::input_msg(format!(
+                            "{flag} applies to a round Earth: add --earth sphere or --earth wgs84"
+                        )));
+                    }
+                }
+                return Ok(None);
+            }
+            EarthArg::Sphere => Earth::SPHERE,
+            EarthArg::Wgs84 => Earth::WGS84,
+        };
+        Ok(Some(if args.no_earth_rotation {
+            Earth {
+                rotation_rad_s: 0.0,
+                ..e
+            }
+        } else {
+            e
+        }))
+    }
+
+    /// An angle flag, else the vehicle file's value.
+    fn angle_or(flag: &str, v: &Option<String>, default: f64) -> Result<f64, CliError> {
+        match v {
+            Some(t) => parse_expect(t, Dim::ANGLE).map_err(|e| unit_err(flag, e)),
+            None => Ok(default),
+        }
+    }
+
+    fn heading(args: &Args, ac: &crate::model::Aircraft) -> Result<f64, CliError> {
+        let h = angle_or("--heading", &args.heading, ac.condition.heading_rad)?;
+        if !(h.abs() <= std::f64::consts::TAU) {
+            return Err(CliError::input_msg(format!(
+                "--heading: {} deg is outside [-360, 360] deg",
+                h.to_degrees()
+            )));
+        }
+        Ok(h)
+    }
+
+    /// The start point: latitude/longitude from the flags or [condition], altitude the
+    /// trim's geometric altitude (taken as the height above the ellipsoid).
+    fn start_position(args: &Args, ac: &crate::model::Aircraft) -> Result<Geodetic, CliError> {
+        let lat = angle_or("--latitude", &args.latitude, ac.condition.latitude_rad)?;
+        let lon = angle_or("--longitude", &args.longitude, ac.condition.longitude_rad)?;
+        if !(lat.abs() <= std::f64::consts::FRAC_PI_2) {
+            return Err(CliError::input_msg(format!(
+                "--latitude: {} deg is outside [-90, 90] deg",
+                lat.to_degrees()
+            )));
+        }
+        if !(lon.abs() <= std::f64::consts::TAU) {
+            return Err(CliError::input_msg(format!(
+                "--longitude: {} deg is outside [-360, 360] deg",
+                lon.to_degrees()
+            )));
+        }
+        Ok(Geodetic {
+            latitude_rad: lat,
+            longitude_rad: lon,
+            altitude_m: 0.0, // replaced by the trim state's altitude
+        })
+    }
+
+    /// `--gust AXIS,AMPLITUDE,LENGTH,START`.
+    fn parse_gust(text: &str, airspeed_m_s: f64) -> Result<DiscreteGust, CliError> {
+        let bad = |m: String| {
+            CliError::input_msg(format!(
+                "--gust `{text}`: {m}; expected AXIS,AMPLITUDE,LENGTH,START, e.g. \"w,5 m/s,100 m,2 s\""
+            ))
+        };
+        let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+        if parts.len() != 4 {
+            return Err(bad(format!("{} fields", parts.len())));
+        }
+        let axis = match parts[0] {
+            "u" => 0,
+            "v" => 1,
+            "w" => 2,
+            a => return Err(bad(format!("axis `{a}` is not u, v or w"))),
+        };
+        let q = |k: usize, dim: Dim| parse_expect(parts[k], dim).map_err(|e| bad(e.to_string()));
+        let g = DiscreteGust {
+            axis,
+            amplitude_m_s: q(1, Dim::VELOCITY)?,
+            length_m: q(2, Dim::LENGTH)?,
+            start_s: q(3, Dim::TIME)?,
+            airspeed_m_s,
+        };
+        g.validate().map_err(bad)?;
+        Ok(g)
+    }
+
+    /// `--turbulence` and `--gust`: the air's motion for the run (`None`: still air).
+    fn disturbance(
+        args: &Args,
+        ac: &crate::model::Aircraft,
+        trim: &crate::analysis::trim::TrimResult,
+        cond: &TrimCondition,
+    ) -> Result<Option<Disturbance>, CliError> {
+        let mut d = Disturbance::default();
+        if let Some(sev) = args.turbulence {
+            let form = match args.turbulence_model.unwrap_or(TurbulenceModelArg::Dryden) {
+                TurbulenceModelArg::Dryden => TurbulenceForm::Dryden,
+                TurbulenceModelArg::Vonkarman => TurbulenceForm::VonKarman,
+            };
+            let severity = match sev {
+                TurbulenceArg::Light => Severity::Light,
+                TurbulenceArg::Moderate => Severity::Moderate,
+                TurbulenceArg::Severe => Severity::Severe,
+            };
+            let h = -trim.state[12];
+            let params = mil_f_8785c_params(form, severity, h);
+            let spec = TurbulenceSpec {
+                form,
+                params,
+                airspeed_m_s: cond.airspeed_m_s,
+                span_m: ac.reference.span_m,
+                axes: if params.low_altitude {
+                    TurbulenceAxes::Level {
+                        heading_rad: heading(args, ac)?,
+                    }
+                } else {
+                    TurbulenceAxes::Body
+                },
+                seed: args.seed.unwrap_or(1),
+            };
+            let duration_s =
+                parse_expect(&args.duration, Dim::TIME).map_err(|e| unit_err("--duration", e))?;
+            d.turbulence = Some(
+                TurbulenceField::generate(&spec, duration_s)
+                    .map_err(|m| CliError::input_msg(format!("--turbulence: {m}")))?,
+            );
+        }
+        if let Some(g) = &args.gust {
+            d.gust = Some(parse_gust(g, cond.airspeed_m_s)?);
+        }
+        Ok((!d.is_empty()).then_some(d))
+    }
 
     const HEADER: &str = "t_s,p_deg_s,q_deg_s,r_deg_s,phi_deg,theta_deg,psi_deg,l_n_m,m_n_m,n_n_m,u_m_s,v_m_s,w_m_s,north_m,east_m,alt_m,tas_m_s,alpha_deg,beta_deg,elevator_deg,aileron_deg,rudder_deg,throttle";
 
@@ -1118,7 +1358,15 @@ mod six_dof {
         };
         let eom = Eom::new(&ac).map_err(CliError::input_msg)?;
         let cfg = SixDofConfig {
-            x0: trim.state,
+            x0: {
+                // The trim flies north; --heading turns it (0: the trim state itself).
+                let h = heading(args, &ac)?;
+                if h == 0.0 {
+                    trim.state
+                } else {
+                    crate::analysis::orient::turn_heading(&trim.state, h)
+                }
+            },
             controls,
             schedule,
             temperature_offset_k: dt_k,
@@ -1130,12 +1378,19 @@ mod six_dof {
                 ..Default::default()
             },
         };
+        let earth = earth_model(args)?;
+        let disturbance = disturbance(args, &ac, &trim, &cond)?;
+        let header = if earth.is_some() {
+            format!("{HEADER},{GEODETIC_COLUMNS}")
+        } else {
+            HEADER.to_string()
+        };
         let mut out = match &args.output.output {
             Some(p) => {
                 let f = std::fs::File::create(p)
                     .map_err(|e| CliError::io(&format!("cannot create `{}`", p.display()), e))?;
                 let mut w = std::io::BufWriter::new(f);
-                writeln!(w, "{HEADER}").map_err(|e| CliError::io("writing the history", e))?;
+                writeln!(w, "{header}").map_err(|e| CliError::io("writing the history", e))?;
                 Some((w, None::<std::io::Error>))
             }
             None => None,
@@ -1144,18 +1399,55 @@ mod six_dof {
             args.plot.plot.as_ref().map(|_| {
                 plot::Trace::new(plot::SIX_DOF_COLS, (duration_s / dt_s).ceil() as u64 + 2)
             });
-        let r = simulate_six_dof(&eom, &cfg, &mut |s| {
-            if let Some((w, err)) = out.as_mut() {
-                if err.is_none() {
-                    if let Err(e) = writeln!(w, "{}", row(s)) {
-                        *err = Some(e);
+        let mut last_geodetic = None;
+        let mut first_geodetic = None;
+        let r = {
+            let mut write_row = |s: &SixDofSample, extra: Option<&str>| {
+                if let Some((w, err)) = out.as_mut() {
+                    if err.is_none() {
+                        let r = match extra {
+                            Some(e) => writeln!(w, "{},{e}", row(s)),
+                            None => writeln!(w, "{}", row(s)),
+                        };
+                        if let Err(e) = r {
+                            *err = Some(e);
+                        }
                     }
                 }
+                if let Some(tr) = trace.as_mut() {
+                    tr.push(s.t_s, &plot::six_dof_values(s));
+                }
+            };
+            match earth {
+                None => simulate_six_dof_in_air(&eom, &cfg, disturbance.as_ref(), &mut |s| {
+                    write_row(s, None)
+                }),
+                Some(earth) => {
+                    let position = Geodetic {
+                        altitude_m: -cfg.x0[12],
+                        ..start_position(args, &ac)?
+                    };
+                    let ecfg = EarthFlightConfig {
+                        initial: initial_from_flat(&cfg.x0, position, 0.0),
+                        controls: cfg.controls,
+                        schedule: cfg.schedule.clone(),
+                        temperature_offset_k: cfg.temperature_offset_k,
+                        duration_s: cfg.duration_s,
+                        output_dt_s: cfg.output_dt_s,
+                        tolerances: cfg.tolerances,
+                        disturbance,
+                    };
+                    let eeom =
+                        earth_eom(&eom, earth).map_err(|e| CliError::input_msg(e.to_string()))?;
+                    simulate_earth(&eeom, &ecfg, &mut |s| {
+                        let g = geodetic_row(s);
+                        write_row(&s.six, Some(&g));
+                        first_geodetic.get_or_insert_with(|| g.clone());
+                        last_geodetic = Some(g);
+                    })
+                }
             }
-            if let Some(tr) = trace.as_mut() {
-                tr.push(s.t_s, &plot::six_dof_values(s));
-            }
-        });
+        };
         let r = match r {
             Ok(r) => r,
             Err(OrientError::Input(m)) => return Err(CliError::input_msg(m)),
@@ -1187,10 +1479,14 @@ mod six_dof {
         }
         let text = match args.output.format {
             Format::Json => json(&ac.name, &cond, &trim, &controls, &cfg, args, &r, &warnings),
-            Format::Csv => {
-                let v = |s: &SixDofSample| row(s);
-                format!("{HEADER}\n{}\n{}\n", v(&r.initial), v(&r.last))
-            }
+            Format::Csv => match (&last_geodetic, &first_geodetic) {
+                (Some(g1), Some(g0)) => format!(
+                    "{header}\n{},{g0}\n{},{g1}\n",
+                    row(&r.initial),
+                    row(&r.last)
+                ),
+                _ => format!("{header}\n{}\n{}\n", row(&r.initial), row(&r.last)),
+            },
             Format::Table => table(&ac.name, &cond, &trim, &controls, args, &cfg, &r, &warnings),
         };
         let mut so = std::io::stdout().lock();

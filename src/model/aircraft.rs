@@ -51,6 +51,13 @@ pub struct Condition {
     pub bank_rad: f64,
     /// ISA + dT, K.
     pub temperature_offset_k: f64,
+    /// Start point of a round-Earth flight (`orient --six-dof --earth sphere|wgs84`):
+    /// geodetic latitude and longitude, rad (0 when not given).
+    pub latitude_rad: f64,
+    pub longitude_rad: f64,
+    /// True heading of the initial flight direction, rad (azimuth from north; 0 when not
+    /// given): turns the trimmed state about the local vertical.
+    pub heading_rad: f64,
 }
 
 #[derive(Clone, Debug)]

@@ -23,6 +23,7 @@
 use crate::model::polar::OutOfRange;
 use crate::model::{Aircraft, MassProperties, Propulsion};
 use crate::physics::aero::{AeroError, AeroForces, AeroModel, AirState, Controls};
+use crate::physics::turbulence::AirDisturbance;
 use crate::physics::{atmosphere, propulsion};
 use crate::units::G0_M_S2;
 use nalgebra::{Matrix3, SVector, Vector3, Vector4};
@@ -46,6 +47,8 @@ pub enum EomError {
     SingularInertia,
     #[error("the alpha-dot coupling did not converge (|residual| = {residual} rad/s)")]
     AlphaDot { residual: f64 },
+    #[error("{0}")]
+    InvalidEarth(String),
 }
 
 /// Everything evaluated at one state: the derivative and the pieces it is made of.
@@ -108,7 +111,7 @@ impl Eom {
 
     /// ẋ and its ingredients.
     pub fn evaluate(&self, x: &State, c: &Controls, dt_k: f64) -> Result<Evaluation, EomError> {
-        self.evaluate_impl(x, c, dt_k, None)
+        self.evaluate_impl(x, c, dt_k, None, None)
     }
 
     /// ẋ with the aerodynamics evaluated at a given α̇ instead of the consistent one (used
@@ -121,7 +124,21 @@ impl Eom {
         dt_k: f64,
         alpha_dot_rad_s: f64,
     ) -> Result<Evaluation, EomError> {
-        self.evaluate_impl(x, c, dt_k, Some(alpha_dot_rad_s))
+        self.evaluate_impl(x, c, dt_k, Some(alpha_dot_rad_s), None)
+    }
+
+    /// ẋ and its ingredients with the air moving (turbulence, gusts): the aerodynamics and
+    /// the engine see the air-relative velocity V_b − v_air and rates ω − ω_air
+    /// ([`AirDisturbance`]); α̇ is the kinematic rate of the vehicle's own velocity (the
+    /// disturbance's rate of change is not fed to the α̇ derivatives).
+    pub fn evaluate_in_air(
+        &self,
+        x: &State,
+        c: &Controls,
+        dt_k: f64,
+        air_motion: &AirDisturbance,
+    ) -> Result<Evaluation, EomError> {
+        self.evaluate_impl(x, c, dt_k, None, Some(air_motion))
     }
 
     fn evaluate_impl(
@@ -130,6 +147,7 @@ impl Eom {
         c: &Controls,
         dt_k: f64,
         fixed_alpha_dot: Option<f64>,
+        air_motion: Option<&AirDisturbance>,
     ) -> Result<Evaluation, EomError> {
         if x.iter().any(|v| !v.is_finite()) {
             return Err(EomError::NonFinite);
@@ -137,7 +155,12 @@ impl Eom {
         let vb = Vector3::new(x[0], x[1], x[2]);
         let omega = Vector3::new(x[3], x[4], x[5]);
         let quat = Vector4::new(x[6], x[7], x[8], x[9]);
-        let vel = vb.norm();
+        // Air-relative velocity and rates (the vehicle's own in still air).
+        let (vb_air, omega_air) = match air_motion {
+            Some(d) => (vb - d.velocity_body_m_s, omega - d.rates_body_rad_s),
+            None => (vb, omega),
+        };
+        let vel = vb_air.norm();
         if vel <= 1e-9 {
             return Err(EomError::ZeroAirspeed);
         }
@@ -163,78 +186,12 @@ impl Eom {
         );
         let (f_t, m_t) = propulsion::thrust_body(&self.propulsion, &self.mass, eng.thrust_n);
 
-        let mut air = AirState {
-            airspeed_m_s: vel,
-            alpha_rad: vb.z.atan2(vb.x),
-            beta_rad: (vb.y / vel).clamp(-1.0, 1.0).asin(),
-            p_rad_s: omega.x,
-            q_rad_s: omega.y,
-            r_rad_s: omega.z,
-            alpha_dot_rad_s: 0.0,
-            density_kg_m3: atm.density_kg_m3,
-            speed_of_sound_m_s: atm.speed_of_sound_m_s,
-            kinematic_viscosity_m2_s: atm.kinematic_viscosity_m2_s,
-            altitude_m: h_geometric,
-        };
-        let uw2 = vb.x * vb.x + vb.z * vb.z;
+        let mut air = air_state(&vb_air, &omega_air, &atm, h_geometric);
         let cross = omega.cross(&vb);
         // Translational acceleration and the α̇ it implies, for a trial α̇.
         let accel =
             |aero: &AeroForces| -> Vector3<f64> { (aero.force_body_n + f_t + gravity) / m - cross };
-        let alpha_dot_of = |a: &Vector3<f64>| -> f64 {
-            if uw2 > 0.0 {
-                (vb.x * a.z - vb.z * a.x) / uw2
-            } else {
-                0.0
-            }
-        };
-        let eval =
-            |ad: f64, air: &mut AirState| -> Result<(AeroForces, Vector3<f64>, f64), EomError> {
-                air.alpha_dot_rad_s = ad;
-                let aero = self.aero.forces(air, c, self.policy)?;
-                let a = accel(&aero);
-                let r = alpha_dot_of(&a) - ad;
-                Ok((aero, a, r))
-            };
-        // Secant iteration on r(α̇) = α̇_kin − α̇, from α̇ = 0.
-        let (mut a0, mut r0): (f64, f64) = (0.0, 0.0);
-        let a_start = fixed_alpha_dot.unwrap_or(0.0);
-        let (mut a1, (mut aero, mut acc, mut r1)): (f64, _) = (a_start, eval(a_start, &mut air)?);
-        let alpha_dot_free = !self.aero.depends_on_alpha_dot();
-        for k in 0..20 {
-            if fixed_alpha_dot.is_some() {
-                r1 = 0.0;
-                break;
-            }
-            if alpha_dot_free {
-                // The force does not depend on α̇: the kinematic α̇ of this force is the
-                // consistent one, with no second evaluation.
-                a1 = alpha_dot_of(&acc);
-                r1 = 0.0;
-                break;
-            }
-            if r1.abs() <= 1e-12 * (1.0 + a1.abs()) {
-                break;
-            }
-            let a2 = if k == 0 {
-                r1 // exact for a force independent of α̇; a secant point otherwise
-            } else {
-                let denom = r1 - r0;
-                if denom == 0.0 || !denom.is_finite() {
-                    break;
-                }
-                a1 - r1 * (a1 - a0) / denom
-            };
-            (a0, r0) = (a1, r1);
-            a1 = a2;
-            (aero, acc, r1) = eval(a1, &mut air)?;
-        }
-        let (ad, res) = (a1, r1);
-        if res.abs() > 1e-9 * (1.0 + ad.abs()) {
-            return Err(EomError::AlphaDot {
-                residual: res.abs(),
-            });
-        }
+        let (ad, aero, acc) = self.solve_alpha_dot(&mut air, c, &vb_air, fixed_alpha_dot, accel)?;
         air.alpha_dot_rad_s = ad;
         let moment = aero.moment_body_n_m + m_t;
         let j = &self.mass.inertia_body_kg_m2;
@@ -269,6 +226,106 @@ impl Eom {
             fuel_flow_kg_s: eng.fuel_flow_kg_s,
             gravity_body_n: gravity,
         })
+    }
+
+    /// The aerodynamic force at the consistent α̇: the secant iteration on
+    /// r(a) = α̇_kinematic(F(a)) − a from a = 0 (module documentation). `vb_air` is the
+    /// air-relative body velocity whose α is differentiated, `accel(F)` the body-axis rate
+    /// of the velocity under the aerodynamic force F. With `fixed` the aerodynamics are
+    /// evaluated once at that α̇. Returns (α̇, forces, acceleration).
+    pub(crate) fn solve_alpha_dot(
+        &self,
+        air: &mut AirState,
+        c: &Controls,
+        vb_air: &Vector3<f64>,
+        fixed: Option<f64>,
+        accel: impl Fn(&AeroForces) -> Vector3<f64>,
+    ) -> Result<(f64, AeroForces, Vector3<f64>), EomError> {
+        let uw2 = vb_air.x * vb_air.x + vb_air.z * vb_air.z;
+        let alpha_dot_of = |a: &Vector3<f64>| -> f64 {
+            if uw2 > 0.0 {
+                (vb_air.x * a.z - vb_air.z * a.x) / uw2
+            } else {
+                0.0
+            }
+        };
+        let eval =
+            |ad: f64, air: &mut AirState| -> Result<(AeroForces, Vector3<f64>, f64), EomError> {
+                air.alpha_dot_rad_s = ad;
+                let aero = self.aero.forces(air, c, self.policy)?;
+                let a = accel(&aero);
+                let r = alpha_dot_of(&a) - ad;
+                Ok((aero, a, r))
+            };
+        // Secant iteration on r(α̇) = α̇_kin − α̇, from α̇ = 0.
+        let (mut a0, mut r0): (f64, f64) = (0.0, 0.0);
+        let a_start = fixed.unwrap_or(0.0);
+        let (mut a1, (mut aero, mut acc, mut r1)): (f64, _) = (a_start, eval(a_start, air)?);
+        let alpha_dot_free = !self.aero.depends_on_alpha_dot();
+        for k in 0..20 {
+            if fixed.is_some() {
+                r1 = 0.0;
+                break;
+            }
+            if alpha_dot_free {
+                // The force does not depend on α̇: the kinematic α̇ of this force is the
+                // consistent one, with no second evaluation.
+                a1 = alpha_dot_of(&acc);
+                r1 = 0.0;
+                break;
+            }
+            if r1.abs() <= 1e-12 * (1.0 + a1.abs()) {
+                break;
+            }
+            let a2 = if k == 0 {
+                r1 // exact for a force independent of α̇; a secant point otherwise
+            } else {
+                let denom = r1 - r0;
+                if denom == 0.0 || !denom.is_finite() {
+                    break;
+                }
+                a1 - r1 * (a1 - a0) / denom
+            };
+            (a0, r0) = (a1, r1);
+            a1 = a2;
+            (aero, acc, r1) = eval(a1, air)?;
+        }
+        let (ad, res) = (a1, r1);
+        if res.abs() > 1e-9 * (1.0 + ad.abs()) {
+            return Err(EomError::AlphaDot {
+                residual: res.abs(),
+            });
+        }
+        Ok((ad, aero, acc))
+    }
+
+    /// The inverse inertia tensor, computed once.
+    pub fn inertia_inverse(&self) -> &Matrix3<f64> {
+        &self.j_inv
+    }
+}
+
+/// The air state of an air-relative body velocity (|v| > 0) and rates in an atmosphere
+/// (α̇ = 0 until solved): V = |v|, α = atan2(w, u), β = asin(v/V).
+pub(crate) fn air_state(
+    vb_air: &Vector3<f64>,
+    omega_air: &Vector3<f64>,
+    atm: &atmosphere::AtmosphereState,
+    altitude_m: f64,
+) -> AirState {
+    let vel = vb_air.norm();
+    AirState {
+        airspeed_m_s: vel,
+        alpha_rad: vb_air.z.atan2(vb_air.x),
+        beta_rad: (vb_air.y / vel).clamp(-1.0, 1.0).asin(),
+        p_rad_s: omega_air.x,
+        q_rad_s: omega_air.y,
+        r_rad_s: omega_air.z,
+        alpha_dot_rad_s: 0.0,
+        density_kg_m3: atm.density_kg_m3,
+        speed_of_sound_m_s: atm.speed_of_sound_m_s,
+        kinematic_viscosity_m2_s: atm.kinematic_viscosity_m2_s,
+        altitude_m,
     }
 }
 

@@ -3,8 +3,11 @@
 
 pub mod aero;
 pub mod atmosphere;
+pub mod earth;
 pub mod eom;
+pub mod eom_ecef;
 pub mod propulsion;
 pub mod propulsion_tables;
 pub mod rigid_body;
 pub mod wind;
+pub mod turbulence;

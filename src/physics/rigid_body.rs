@@ -40,6 +40,17 @@ pub fn quat_dot(q: &Vector4<f64>, omega: &Vector3<f64>) -> Vector4<f64> {
     )
 }
 
+/// Hamilton product a ⊗ b of quaternions (scalar first): (a₀b₀ − a·b, a₀b + b₀a + a × b).
+/// With the convention v_A = q_AB ⊗ v_B ⊗ q_AB*, attitudes compose as q_AC = q_AB ⊗ q_BC.
+pub fn quat_mul(a: &Vector4<f64>, b: &Vector4<f64>) -> Vector4<f64> {
+    Vector4::new(
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    )
+}
+
 /// Gain of the norm-stabilising term, 1/s (see [`quat_dot_stabilised`]).
 pub const QUAT_NORM_GAIN_PER_S: f64 = 1.0;
 
@@ -264,6 +275,24 @@ mod tests {
         let big = q * 1.01;
         let d = quat_dot_stabilised(&big, &w, 1.0) - quat_dot(&big, &w);
         assert!(d.dot(&big) < 0.0);
+    }
+
+    #[test]
+    fn quaternion_product_composes_rotations() {
+        // q(φ, θ, ψ) = q_z(ψ) ⊗ q_y(θ) ⊗ q_x(φ), and the DCMs multiply in reverse order.
+        let (phi, theta, psi) = (0.3, -0.4, 1.2);
+        let qz = quat_from_euler321(0.0, 0.0, psi);
+        let qy = quat_from_euler321(0.0, theta, 0.0);
+        let qx = quat_from_euler321(phi, 0.0, 0.0);
+        let q = quat_mul(&quat_mul(&qz, &qy), &qx);
+        assert_relative_eq!(q, quat_from_euler321(phi, theta, psi), epsilon = 1e-15);
+        let a = quat_from_euler321(0.1, 0.2, 0.3);
+        let b = quat_from_euler321(-0.5, 0.7, 2.0);
+        assert_relative_eq!(
+            dcm_body_from_ned(&quat_mul(&a, &b)),
+            dcm_body_from_ned(&b) * dcm_body_from_ned(&a),
+            epsilon = 1e-14
+        );
     }
 
     #[test]

@@ -96,6 +96,11 @@ type Track = Vec<(f64, f64, f64)>;
 #[derive(Default)]
 pub struct Context {
     nesc: OnceCell<Result<Vec<orient::Sample>, String>>,
+    /// The round-Earth NESC runs (`round_earth`), one per check-case.
+    pub(super) nesc_earth:
+        [OnceCell<Result<Vec<crate::analysis::round_earth::EarthSample>, String>>; 7],
+    /// The Coriolis drop: (east deflection m, fall time s).
+    pub(super) coriolis: OnceCell<Result<(f64, f64), String>>,
     b747: OnceCell<Result<(Cplx, Cplx), String>>,
     bella_lui: OnceCell<Result<Flight, String>>,
     bella_lui_track: OnceCell<Result<Track, String>>,
@@ -109,7 +114,7 @@ pub struct Context {
     stevens: OnceCell<Result<Vec<(f64, TrimResult)>, String>>,
 }
 
-fn shared<T: Clone>(
+pub(super) fn shared<T: Clone>(
     cell: &OnceCell<Result<T, String>>,
     f: impl FnOnce() -> Result<T, String>,
 ) -> Result<&T, String> {
@@ -125,7 +130,7 @@ fn one(reference: &CaseReference, ours: f64) -> Vec<Sample> {
 }
 
 /// Parse a compiled-in vehicle.
-fn vehicle(text: &str, name: &str, files: &[(&str, &[u8])]) -> Result<Vehicle, String> {
+pub(super) fn vehicle(text: &str, name: &str, files: &[(&str, &[u8])]) -> Result<Vehicle, String> {
     parse_vehicle_with_files(text, Path::new(name), files).map_err(|e| e.to_string())
 }
 

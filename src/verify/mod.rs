@@ -13,6 +13,7 @@
 
 pub mod cases;
 pub mod references;
+pub mod round_earth;
 
 pub use references::{parse_references, CaseReference, References};
 
@@ -76,6 +77,7 @@ pub struct Sample {
 }
 
 /// A verification case: what is compared, and the computation that produces our value.
+#[derive(Clone, Copy)]
 pub struct Case {
     /// Dotted id, e.g. `nesc02.rates`; also its table in `references.toml`.
     pub id: &'static str,
@@ -199,9 +201,23 @@ pub fn matches(id: &str, pattern: &str) -> bool {
     rest.is_empty()
 }
 
-/// Every case of the suite, in report order.
+/// Every case of the suite, in report order: the cases of [`cases::CASES`] with the
+/// round-Earth NESC group and the Coriolis case ([`round_earth`]) after NESC case 2.
 pub fn all_cases() -> &'static [Case] {
-    cases::CASES
+    static ALL: std::sync::LazyLock<Vec<Case>> = std::sync::LazyLock::new(|| {
+        let base = cases::CASES;
+        let after = base
+            .iter()
+            .rposition(|c| c.id.starts_with("nesc02."))
+            .map_or(0, |i| i + 1);
+        let mut v = Vec::with_capacity(base.len() + 57);
+        v.extend_from_slice(&base[..after]);
+        v.extend_from_slice(&round_earth::NESC_CASE_LIST);
+        v.extend_from_slice(&round_earth::CORIOLIS_CASES);
+        v.extend_from_slice(&base[after..]);
+        v
+    });
+    &ALL
 }
 
 /// Run the cases whose id matches `pattern` (all if `None`), in order. `progress` is called

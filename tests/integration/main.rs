@@ -3,6 +3,7 @@
 
 mod atmosphere;
 mod check;
+mod earth;
 mod modes;
 mod orient;
 mod performance;
@@ -13,5 +14,6 @@ mod rocket_6dof;
 mod svg;
 mod tables;
 mod trim;
+mod turbulence;
 mod tutorial;
 mod verify;

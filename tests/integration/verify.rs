@@ -35,6 +35,75 @@ fn nesc_check_case_2_tumbling_brick() {
     assert_eq!(r[1].samples, 301);
 }
 
+/// NESC atmospheric check-cases on the round, rotating Earth (src/verify/round_earth.rs):
+/// eight quantities each, 31 samples against the NASA tools' spread.
+fn nesc_round_earth(case: &str) {
+    let r = group(&format!("nesc{case}."), 8);
+    // Every sample of the run is compared: 31 times × the components each tool prints.
+    let expect = [2 * 31, 31, 3 * 31, 3 * 31, 3 * 31];
+    for (c, n) in r.iter().zip(expect) {
+        assert_eq!(c.samples, n, "{}", c.id);
+    }
+}
+
+#[test]
+fn nesc_check_case_1_dropped_sphere() {
+    nesc_round_earth("01");
+}
+
+#[test]
+fn nesc_check_case_3_tumbling_brick_with_damping() {
+    nesc_round_earth("03");
+}
+
+#[test]
+fn nesc_check_case_4_sphere_non_rotating_round_earth() {
+    nesc_round_earth("04");
+}
+
+#[test]
+fn nesc_check_case_5_sphere_rotating_round_earth() {
+    nesc_round_earth("05");
+}
+
+#[test]
+fn nesc_check_case_6_sphere_ellipsoidal_earth() {
+    nesc_round_earth("06");
+}
+
+#[test]
+fn nesc_check_case_9_eastward_cannonball() {
+    nesc_round_earth("09");
+}
+
+#[test]
+fn nesc_check_case_10_northward_cannonball() {
+    nesc_round_earth("10");
+}
+
+#[test]
+fn nesc_spread_comparison_can_fail() {
+    // Case 9 ends 3.6e-3 ft above the highest NASA altitude (our density is 1e-6 below
+    // sim_04's): a 1e-3 ft tolerance must fail that case and nothing else of the case.
+    let text = REFERENCES_TOML.replace(
+        "[nesc09.altitude]\nsource = \"NASA/TM-2015-218675 case 9, Atmos_09 sim_01, 02, 03, 04, 06 (those that print it), 31 samples\"\nabs_tol = 0.1",
+        "[nesc09.altitude]\nsource = \"x\"\nabs_tol = 1e-3",
+    );
+    assert_ne!(text, REFERENCES_TOML);
+    let refs = parse_references(&text, "x").unwrap();
+    let results = run(&refs, Some("nesc09.*"), &mut |_, _, _| {});
+    let failed: Vec<&str> = results.iter().filter(|r| !r.pass).map(|r| r.id).collect();
+    assert_eq!(failed, ["nesc09.altitude"]);
+}
+
+#[test]
+fn coriolis_vacuum_drop_lands_east() {
+    // x = (1/3) ω g t³ from 30,000 ft at the equator: 19.236 m (references.toml), within 1 %.
+    let r = group("coriolis.", 1);
+    let w = r[0].worst.as_ref().unwrap();
+    assert!(w.ours > 19.0 && w.ours < 19.5, "{w:?}");
+}
+
 #[test]
 fn us1976_table_points() {
     let r = group("us1976.", 3);
@@ -119,6 +188,14 @@ fn stevens_lewis_f16_trim_table() {
 fn every_case_belongs_to_a_tested_group() {
     let prefixes = [
         "nesc02.",
+        "nesc01.",
+        "nesc03.",
+        "nesc04.",
+        "nesc05.",
+        "nesc06.",
+        "nesc09.",
+        "nesc10.",
+        "coriolis.",
         "us1976.",
         "b747.",
         "anderson.",

@@ -289,6 +289,9 @@ fn condition(t: &Table) -> Res<Condition> {
         "gamma",
         "bank",
         "temperature_offset",
+        "latitude",
+        "longitude",
+        "heading",
     ])?;
     let av = t.req("altitude", "\"3000 m\"")?;
     let altitude_m = bounded(
@@ -361,6 +364,36 @@ fn condition(t: &Table) -> Res<Condition> {
             Some(v) => temperature_offset(&v)?,
             None => 0.0,
         },
+        latitude_rad: opt_bounded_angle(
+            t,
+            "latitude",
+            Bounds::new(
+                (-90.0 * DEG, 90.0 * DEG),
+                (-90.0 * DEG, 90.0 * DEG),
+                Show::Deg,
+            ),
+            "the geodetic latitude",
+        )?,
+        longitude_rad: opt_bounded_angle(
+            t,
+            "longitude",
+            Bounds::new(
+                (-180.0 * DEG, 360.0 * DEG),
+                (-180.0 * DEG, 360.0 * DEG),
+                Show::Deg,
+            ),
+            "the longitude",
+        )?,
+        heading_rad: opt_bounded_angle(
+            t,
+            "heading",
+            Bounds::new(
+                (-360.0 * DEG, 360.0 * DEG),
+                (-360.0 * DEG, 360.0 * DEG),
+                Show::Deg,
+            ),
+            "the heading",
+        )?,
     })
 }
 

@@ -1,0 +1,240 @@
+//! Six-degree-of-freedom flight over a round, rotating Earth (`physics::eom_ecef`): the same
+//! phase loop, control schedules, output grid and ground-contact event as the flat-Earth
+//! flight of `analysis::orient`, with the state propagated in ECEF and every sample given in
+//! the local NED frame (geodetic latitude, longitude and altitude; Euler angles relative to
+//! local NED; body rates relative to inertial space), as the NASA NESC check-cases print them.
+
+use crate::analysis::orient::{
+    fly, ControlSchedule, OrientError, RunSettings, SixDofModel, SixDofResult, SixDofSample,
+};
+use crate::integrate::Tolerances;
+use crate::physics::aero::Controls;
+use crate::physics::earth::{c_ned_from_ecef, Earth, Geodetic};
+use crate::physics::eom::{Eom, EomError, State};
+use crate::physics::eom_ecef::{
+    ecef_state, local_view_at, EcefEom, EcefInitial, EcefState, RateFrame, Q, R, W,
+};
+use crate::physics::rigid_body::{quat_dot_stabilised, QUAT_NORM_GAIN_PER_S};
+use crate::physics::turbulence::Disturbance;
+use nalgebra::{Matrix3, Vector3, Vector4};
+
+/// A validated round-Earth 6-DOF run.
+#[derive(Clone, Debug)]
+pub struct EarthFlightConfig {
+    pub initial: EcefInitial,
+    /// The controls of the whole run when `schedule` is `None`.
+    pub controls: Controls,
+    /// Absolute controls against time (as for the flat-Earth run).
+    pub schedule: Option<ControlSchedule>,
+    /// ISA + ΔT, K.
+    pub temperature_offset_k: f64,
+    pub duration_s: f64,
+    pub output_dt_s: f64,
+    pub tolerances: Tolerances,
+    /// Turbulence and gusts; `None` for still air.
+    pub disturbance: Option<Disturbance>,
+}
+
+/// One output sample of a round-Earth run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EarthSample {
+    /// The flat-Earth-compatible view: x = [u v w (Earth-relative velocity, body axes)
+    /// p q r (relative to inertial space) q0..q3 (body relative to local NED) north east
+    /// (displacement from the start in the start's tangent plane) −altitude], the Euler
+    /// angles relative to local NED, air data, the moment and the controls.
+    pub six: SixDofSample,
+    pub geodetic: Geodetic,
+    /// Velocity relative to the Earth, local NED axes, m/s.
+    pub velocity_ned_m_s: Vector3<f64>,
+    /// Body rates relative to the Earth, rad/s.
+    pub rates_earth_rad_s: Vector3<f64>,
+    /// ECEF position, m.
+    pub position_ecef_m: Vector3<f64>,
+    pub density_kg_m3: f64,
+    pub pressure_pa: f64,
+    pub temperature_k: f64,
+    pub speed_of_sound_m_s: f64,
+    pub mach: f64,
+    pub dynamic_pressure_pa: f64,
+    /// |gravitational acceleration| (mass attraction), m/s².
+    pub gravitation_m_s2: f64,
+}
+
+impl AsRef<SixDofSample> for EarthSample {
+    fn as_ref(&self) -> &SixDofSample {
+        &self.six
+    }
+}
+
+/// The round-Earth model of one run.
+struct EarthModel<'a> {
+    eom: &'a EcefEom,
+    dt_k: f64,
+    disturbance: Option<&'a Disturbance>,
+    /// Start point and its NED frame (for the tangent-plane north/east of the samples).
+    r0: Vector3<f64>,
+    c_ne0: Matrix3<f64>,
+}
+
+impl EarthModel<'_> {
+    fn evaluate(
+        &self,
+        t: f64,
+        y: &EcefState,
+        c: &Controls,
+    ) -> Result<crate::physics::eom_ecef::EcefEvaluation, EomError> {
+        let air = self
+            .disturbance
+            .map(|d| d.at(t, &self.eom.c_body_from_ned(y)));
+        self.eom.evaluate(y, c, self.dt_k, air.as_ref())
+    }
+}
+
+impl SixDofModel for EarthModel<'_> {
+    type Sample = EarthSample;
+    fn derivative(&self, t: f64, y: &State, c: &Controls) -> Result<State, EomError> {
+        let mut d = self.evaluate(t, y, c)?.y_dot;
+        // Norm-stabilised quaternion kinematics with the rates relative to the Earth.
+        let q = Vector4::new(y[Q], y[Q + 1], y[Q + 2], y[Q + 3]);
+        let w_be = local_rates_earth(&self.eom.earth, y);
+        let qd = quat_dot_stabilised(&q, &w_be, QUAT_NORM_GAIN_PER_S);
+        for k in 0..4 {
+            d[Q + k] = qd[k];
+        }
+        Ok(d)
+    }
+    fn sample(&self, t: f64, y: &State, c: &Controls) -> Result<EarthSample, EomError> {
+        let ev = self.evaluate(t, y, c)?;
+        let l = local_view_at(&self.eom.earth, y, ev.geodetic);
+        let r = Vector3::new(y[R], y[R + 1], y[R + 2]);
+        let ne = self.c_ne0 * (r - self.r0);
+        let mut x = State::zeros();
+        for k in 0..3 {
+            x[k] = l.velocity_body_m_s[k];
+            x[3 + k] = l.rates_inertial_rad_s[k];
+        }
+        for k in 0..4 {
+            x[6 + k] = l.quat_ned_body[k];
+        }
+        x[10] = ne.x;
+        x[11] = ne.y;
+        x[12] = -l.geodetic.altitude_m;
+        let atm = ev.atmosphere;
+        let (v_air, alpha, beta) = ev.air.map_or((0.0, 0.0, 0.0), |a| {
+            (a.airspeed_m_s, a.alpha_rad, a.beta_rad)
+        });
+        let six = SixDofSample {
+            t_s: t,
+            x,
+            euler_rad: l.euler_ned_rad,
+            airspeed_m_s: v_air,
+            alpha_rad: alpha,
+            beta_rad: beta,
+            altitude_m: l.geodetic.altitude_m,
+            moment_body_n_m: ev.aero.moment_body_n_m + ev.thrust_moment_body_n_m,
+            controls: *c,
+        };
+        Ok(EarthSample {
+            six,
+            geodetic: l.geodetic,
+            velocity_ned_m_s: l.velocity_ned_m_s,
+            rates_earth_rad_s: l.rates_earth_rad_s,
+            position_ecef_m: r,
+            density_kg_m3: atm.density_kg_m3,
+            pressure_pa: atm.pressure_pa,
+            temperature_k: atm.temperature_k,
+            speed_of_sound_m_s: atm.speed_of_sound_m_s,
+            mach: v_air / atm.speed_of_sound_m_s,
+            dynamic_pressure_pa: 0.5 * atm.density_kg_m3 * v_air * v_air,
+            gravitation_m_s2: ev.gravitation_ecef_m_s2.norm(),
+        })
+    }
+    fn altitude_m(&self, y: &State) -> f64 {
+        self.eom
+            .earth
+            .geodetic_from_ecef(&Vector3::new(y[R], y[R + 1], y[R + 2]))
+            .altitude_m
+    }
+    fn disturbance(&self) -> Option<&Disturbance> {
+        self.disturbance
+    }
+}
+
+/// Body rates relative to the Earth of state y: ω − C_be Ω.
+fn local_rates_earth(earth: &Earth, y: &EcefState) -> Vector3<f64> {
+    let q = Vector4::new(y[Q], y[Q + 1], y[Q + 2], y[Q + 3]);
+    let w = Vector3::new(y[W], y[W + 1], y[W + 2]);
+    w - crate::physics::rigid_body::dcm_body_from_ned(&q) * earth.omega_ecef_rad_s()
+}
+
+/// Integrate a round-Earth 6-DOF run; `on_sample` sees t = 0, dt, 2dt, … and the end (the
+/// duration or ground contact at geodetic altitude 0), once each.
+pub fn simulate_earth(
+    eom: &EcefEom,
+    cfg: &EarthFlightConfig,
+    on_sample: &mut dyn FnMut(&EarthSample),
+) -> Result<SixDofResult, OrientError> {
+    let i = &cfg.initial;
+    let finite = [
+        i.position.latitude_rad,
+        i.position.longitude_rad,
+        i.position.altitude_m,
+    ]
+    .iter()
+    .chain(i.velocity_ned_m_s.iter())
+    .chain(i.euler_ned_rad.iter())
+    .chain(i.rates_body_rad_s.iter())
+    .all(|v| v.is_finite());
+    if !finite {
+        return Err(OrientError::Input(
+            "the initial position, velocity, attitude and rates must be finite".into(),
+        ));
+    }
+    if i.position.latitude_rad.abs() > std::f64::consts::FRAC_PI_2 {
+        return Err(OrientError::Input(format!(
+            "latitude {} deg is outside [−90, 90] deg",
+            i.position.latitude_rad.to_degrees()
+        )));
+    }
+    let x0 = ecef_state(&eom.earth, i);
+    let model = EarthModel {
+        eom,
+        dt_k: cfg.temperature_offset_k,
+        disturbance: cfg.disturbance.as_ref(),
+        r0: Vector3::new(x0[R], x0[R + 1], x0[R + 2]),
+        c_ne0: c_ned_from_ecef(i.position.latitude_rad, i.position.longitude_rad),
+    };
+    let run = RunSettings {
+        x0,
+        controls: cfg.controls,
+        schedule: cfg.schedule.as_ref(),
+        duration_s: cfg.duration_s,
+        output_dt_s: cfg.output_dt_s,
+        tolerances: cfg.tolerances,
+    };
+    fly(&model, &run, on_sample)
+}
+
+/// The initial condition of a round-Earth run that starts from a flat-Earth state (a trim):
+/// the same air-relative body velocity, attitude (relative to local NED, heading turned by
+/// `heading_rad`) and rates, now relative to the Earth, at `position`.
+pub fn initial_from_flat(x: &State, position: Geodetic, heading_rad: f64) -> EcefInitial {
+    use crate::physics::rigid_body::{dcm_body_from_ned, euler321_from_quat};
+    let q = Vector4::new(x[6], x[7], x[8], x[9]);
+    let (phi, theta, psi) = euler321_from_quat(&q);
+    let euler = Vector3::new(phi, theta, psi + heading_rad);
+    let q2 = crate::physics::rigid_body::quat_from_euler321(euler.x, euler.y, euler.z);
+    let vb = Vector3::new(x[0], x[1], x[2]);
+    EcefInitial {
+        position,
+        velocity_ned_m_s: dcm_body_from_ned(&q2).transpose() * vb,
+        euler_ned_rad: euler,
+        rates_body_rad_s: Vector3::new(x[3], x[4], x[5]),
+        rates_relative_to: RateFrame::Earth,
+    }
+}
+
+/// Build the round-Earth equations of an aircraft's `Eom` on `earth`.
+pub fn earth_eom(eom: &Eom, earth: Earth) -> Result<EcefEom, OrientError> {
+    EcefEom::new(eom.clone(), earth).map_err(|e| OrientError::Input(e.to_string()))
+}
