@@ -414,14 +414,18 @@ pub fn write_csv(out: &OutputArgs, header: &[&str], rows: &[Vec<String>]) -> Res
 
 /// Write a CSV table (one header row of `quantity_unit` names) to `path`.
 pub fn write_csv_file(path: &Path, header: &[&str], rows: &[Vec<String>]) -> Result<(), CliError> {
-    let mut w = csv::Writer::from_path(path)
-        .map_err(|e| CliError::input_msg(format!("cannot write {}: {e}", path.display())))?;
+    let file = crate::report::output::AtomicFile::create(path)
+        .map_err(|e| CliError::io(&format!("cannot write {}", path.display()), e))?;
+    let mut w = csv::Writer::from_writer(file);
     let io = |e: csv::Error| CliError::input_msg(format!("writing {}: {e}", path.display()));
     w.write_record(header).map_err(io)?;
     for r in rows {
         w.write_record(r).map_err(io)?;
     }
-    w.flush()
+    let file = w
+        .into_inner()
+        .map_err(|e| CliError::io(&format!("writing {}", path.display()), e.into_error()))?;
+    file.commit()
         .map_err(|e| CliError::io(&format!("writing {}", path.display()), e))
 }
 
