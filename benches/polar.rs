@@ -70,5 +70,44 @@ fn sample(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, parse, sample);
+/// A synthetic XFOIL `PACC` polar of `rows` points between −10° and +10° (thin-aerofoil lift,
+/// a parabolic drag): parse time and the linear-range fit must grow linearly with the rows.
+fn synthetic_polar(rows: usize) -> Vec<u8> {
+    use std::fmt::Write as _;
+    let mut s = String::from(
+        " Calculated polar for: SYNTH\n Mach =   0.000     Re =     1.000 e 6     Ncrit =   9.000\n\n   \
+         alpha    CL        CD       CDp       CM     Top_Xtr  Bot_Xtr\n  ------ -------- --------- \
+         --------- -------- -------- --------\n",
+    );
+    for i in 0..rows {
+        let a = -10.0 + 20.0 * i as f64 / (rows - 1) as f64;
+        let cl = 2.0 * std::f64::consts::PI * a.to_radians();
+        let _ = writeln!(
+            s,
+            " {a:9.6} {cl:8.5} {:9.6} {:9.6} {:8.4} 0.5000 0.5000",
+            0.006 + 0.01 * cl * cl,
+            0.003,
+            -0.05
+        );
+    }
+    s.into_bytes()
+}
+
+fn large(c: &mut Criterion) {
+    let mut g = c.benchmark_group("parse_large_polar");
+    g.sample_size(10);
+    for rows in [100_000usize, 1_000_000] {
+        let bytes = synthetic_polar(rows);
+        let path = Path::new("synthetic.txt");
+        g.bench_function(format!("{rows}_rows_parse_and_fit"), |b| {
+            b.iter(|| {
+                let p = parse_polar(black_box(&bytes), path).unwrap();
+                p.linear_fit().slope_per_rad
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, parse, sample, large);
 criterion_main!(benches);

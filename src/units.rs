@@ -283,6 +283,85 @@ const KNOWN_UNITS: &[&str] = &[
     "degC", "degF", "rad", "deg", "rpm", "J",
 ];
 
+/// Unit names spelt out, as people write them, and the symbol this parser takes.
+const SPELT_OUT: &[(&str, &str)] = &[
+    ("knot", "kt"),
+    ("knots", "kt"),
+    ("kts", "kt"),
+    ("kn", "kt"),
+    ("meter", "m"),
+    ("meters", "m"),
+    ("metre", "m"),
+    ("metres", "m"),
+    ("foot", "ft"),
+    ("feet", "ft"),
+    ("inch", "in"),
+    ("inches", "in"),
+    ("mile", "mi"),
+    ("miles", "mi"),
+    ("nm", "nmi"),
+    ("sec", "s"),
+    ("secs", "s"),
+    ("second", "s"),
+    ("seconds", "s"),
+    ("minute", "min"),
+    ("minutes", "min"),
+    ("hr", "h"),
+    ("hour", "h"),
+    ("hours", "h"),
+    ("kilogram", "kg"),
+    ("kilograms", "kg"),
+    ("kgs", "kg"),
+    ("gram", "g"),
+    ("grams", "g"),
+    ("pound", "lb"),
+    ("pounds", "lb"),
+    ("lbs", "lb"),
+    ("newton", "N"),
+    ("newtons", "N"),
+    ("watt", "W"),
+    ("watts", "W"),
+    ("degree", "deg"),
+    ("degrees", "deg"),
+    ("radian", "rad"),
+    ("radians", "rad"),
+    ("kelvin", "K"),
+    ("celsius", "degC"),
+    ("fahrenheit", "degF"),
+];
+
+/// The `(did you mean …?)` hint for an unknown unit name: a spelt-out name maps to its symbol;
+/// otherwise the nearest known symbol by edit distance (at most 2), preferring, when the
+/// expected dimension is known, the symbols of that dimension.
+fn unit_hint(name: &str, expected: Option<Dim>) -> String {
+    let lower = name.to_ascii_lowercase();
+    if let Some((_, sym)) = SPELT_OUT.iter().find(|(n, _)| *n == lower) {
+        return format!(" (did you mean `{sym}`?)");
+    }
+    let nearest = |of_dim: bool| {
+        KNOWN_UNITS
+            .iter()
+            .filter(|k| {
+                !of_dim
+                    || match (expected, atom(k)) {
+                        (Some(d), Some(a)) => a.dim == d,
+                        _ => true,
+                    }
+            })
+            .map(|k| (strsim::levenshtein(k, name), *k))
+            .min()
+            .filter(|(dist, _)| *dist <= 2)
+    };
+    let best = nearest(true).or_else(|| nearest(false));
+    match best {
+        Some((_, k)) => format!(" (did you mean `{k}`?)"),
+        None => match expected {
+            Some(d) => format!(" (write e.g. \"{}\")", d.example_unit()),
+            None => String::new(),
+        },
+    }
+}
+
 /// Recursive-descent parser for unit expressions.
 struct UnitParser<'a> {
     s: &'a [u8],
@@ -379,21 +458,11 @@ impl<'a> UnitParser<'a> {
                 }
                 match atom(name) {
                     Some(a) => Ok((a.factor, a.dim)),
-                    None => {
-                        let best = KNOWN_UNITS
-                            .iter()
-                            .map(|k| (strsim::levenshtein(k, name), *k))
-                            .min()
-                            .filter(|(dist, _)| *dist <= 2);
-                        Err(UnitError::UnknownUnit {
-                            text: self.text.to_string(),
-                            unit: name.to_string(),
-                            hint: match best {
-                                Some((_, k)) => format!(" (did you mean `{k}`?)"),
-                                None => String::new(),
-                            },
-                        })
-                    }
+                    None => Err(UnitError::UnknownUnit {
+                        text: self.text.to_string(),
+                        unit: name.to_string(),
+                        hint: unit_hint(name, None),
+                    }),
                 }
             }
             None => Err(self.malformed()),
@@ -504,7 +573,14 @@ pub fn parse_quantity(text: &str) -> Result<Quantity, UnitError> {
 /// flow per unit thrust) is divided by g0 to give kg/(N·s), and a PSFC given in `1/m`
 /// likewise.
 pub fn parse_expect(text: &str, expected: Dim) -> Result<f64, UnitError> {
-    let q = parse_quantity(text)?;
+    let q = parse_quantity(text).map_err(|e| match e {
+        UnitError::UnknownUnit { text, unit, .. } => UnitError::UnknownUnit {
+            hint: unit_hint(&unit, Some(expected)),
+            text,
+            unit,
+        },
+        other => other,
+    })?;
     check_dim(text, q, expected)
 }
 
@@ -698,6 +774,16 @@ mod tests {
         assert!(matches!(e, UnitError::WrongDimension { .. }), "{e}");
         let e = parse_expect("60 mps", Dim::VELOCITY).unwrap_err();
         assert!(e.to_string().contains("unknown unit `mps`"), "{e}");
+        // spelt-out names map to their symbol; the nearest symbol is sought among the
+        // expected dimension's units first
+        let e = parse_expect("100 knots", Dim::VELOCITY).unwrap_err();
+        assert!(e.to_string().contains("did you mean `kt`"), "{e}");
+        let e = parse_expect("3 degrees", Dim::ANGLE).unwrap_err();
+        assert!(e.to_string().contains("did you mean `deg`"), "{e}");
+        let e = parse_expect("10 kgg", Dim::MASS).unwrap_err();
+        assert!(e.to_string().contains("did you mean `kg`"), "{e}");
+        let e = parse_expect("10 mins", Dim::TIME).unwrap_err();
+        assert!(e.to_string().contains("did you mean `min`"), "{e}");
         let e = parse_expect("60 degg", Dim::ANGLE).unwrap_err();
         assert!(e.to_string().contains("did you mean `deg`"), "{e}");
         assert!(parse_expect("abc", Dim::LENGTH).is_err());

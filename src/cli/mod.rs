@@ -112,10 +112,16 @@ impl CliError {
             report: miette::miette!("`flightmech {command}` is not implemented yet"),
         }
     }
-    /// Writing output failed (closed pipe, full disk): exit 2.
+    /// Writing output failed (full disk, unwritable file): exit 2. A closed pipe (the reader
+    /// of `flightmech … | head` has what it wanted) is not a failure: exit 0 quietly, as
+    /// other command-line tools do.
     pub fn io(what: &str, e: std::io::Error) -> CliError {
         CliError {
-            code: 2,
+            code: if e.kind() == std::io::ErrorKind::BrokenPipe {
+                0
+            } else {
+                2
+            },
             report: miette::miette!("{what}: {e}"),
         }
     }
@@ -134,6 +140,7 @@ pub fn main() -> ExitCode {
     match run(cli.command) {
         Ok(Outcome::Success) => ExitCode::SUCCESS,
         Ok(Outcome::No) => ExitCode::from(1),
+        Err(e) if e.code == 0 => ExitCode::SUCCESS, // stdout closed by its reader
         Err(e) => {
             eprintln!("{:?}", e.report);
             ExitCode::from(e.code)

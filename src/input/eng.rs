@@ -180,7 +180,7 @@ impl Diagnostic for EngError {
 pub const MAX_THRUST_N: f64 = 1e9;
 
 pub fn read_eng_file(path: &Path) -> Result<EngMotor, EngError> {
-    let bytes = std::fs::read(path).map_err(|e| {
+    let bytes = crate::input::read_capped(path, crate::input::MAX_DATA_BYTES).map_err(|e| {
         EngError(Box::new(Inner {
             kind: EngErrorKind::Io,
             path: path.to_path_buf(),
@@ -225,6 +225,8 @@ struct Token<'a> {
 
 /// Parse `.eng` text; `path` is used in messages only.
 pub fn parse_eng(text: &str, path: &Path) -> Result<EngMotor, EngError> {
+    // a UTF-8 byte-order mark (Windows editors write one) is not part of the first line
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut p = Parser { text, path };
     p.parse()
 }
@@ -630,6 +632,13 @@ mod tests {
         assert!((m.total_impulse_n_s - 4.75).abs() < 1e-12);
         assert_eq!(m.max_thrust(), (0.1, 10.0));
         assert!(m.warnings.is_empty());
+    }
+
+    #[test]
+    fn a_byte_order_mark_does_not_break_the_header() {
+        let m = parse("\u{feff}X 10 10 P 0.1 0.2 M\n0 5\n1 0\n").unwrap();
+        assert_eq!(m.name, "X");
+        assert_eq!(m.thrust_n, vec![5.0, 0.0]);
     }
 
     #[test]

@@ -182,7 +182,7 @@ impl miette::Diagnostic for PolarError {
 
 /// Read and parse a polar file (any layout of `docs/polars.md`).
 pub fn read_polar_file(path: &Path) -> Result<Polar, PolarError> {
-    match std::fs::read(path) {
+    match crate::input::read_capped(path, crate::input::MAX_DATA_BYTES) {
         Ok(bytes) => parse_polar(&bytes, path),
         Err(e) => Err(PolarError::new(
             PolarErrorKind::Io,

@@ -311,31 +311,38 @@ impl Polar {
         let mut lo = r.saturating_sub(2);
         let mut hi = (lo + 4).min(n - 1);
         lo = hi.saturating_sub(4);
-        let fit = |lo: usize, hi: usize| -> (f64, f64) {
-            let m = (hi - lo + 1) as f64;
-            let (mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0);
-            for i in lo..=hi {
-                sx += x[i];
-                sy += y[i];
-                sxx += x[i] * x[i];
-                sxy += x[i] * y[i];
-            }
-            let den = m * sxx - sx * sx;
-            let a = (m * sxy - sx * sy) / den;
+        // Running sums of the least-squares normal equations: each growth step adds one point
+        // in O(1), so the whole fit is O(n) (a refit from scratch per step was O(n²)).
+        let mut sums = [0.0f64; 5]; // m, Σx, Σy, Σx², Σxy
+        let add = |sums: &mut [f64; 5], i: usize| {
+            sums[0] += 1.0;
+            sums[1] += x[i];
+            sums[2] += y[i];
+            sums[3] += x[i] * x[i];
+            sums[4] += x[i] * y[i];
+        };
+        for i in lo..=hi {
+            add(&mut sums, i);
+        }
+        let line = |s: &[f64; 5]| -> (f64, f64) {
+            let [m, sx, sy, sxx, sxy] = *s;
+            let a = (m * sxy - sx * sy) / (m * sxx - sx * sx);
             (a, (sy - a * sx) / m)
         };
-        let (mut a, mut b) = fit(lo, hi);
+        let (mut a, mut b) = line(&sums);
         loop {
             let mut grew = false;
             if lo > 0 && (y[lo - 1] - (a * x[lo - 1] + b)).abs() <= LINEAR_RANGE_TOLERANCE_CL {
                 lo -= 1;
                 grew = true;
-                (a, b) = fit(lo, hi);
+                add(&mut sums, lo);
+                (a, b) = line(&sums);
             }
             if hi + 1 < n && (y[hi + 1] - (a * x[hi + 1] + b)).abs() <= LINEAR_RANGE_TOLERANCE_CL {
                 hi += 1;
                 grew = true;
-                (a, b) = fit(lo, hi);
+                add(&mut sums, hi);
+                (a, b) = line(&sums);
             }
             if !grew {
                 break;

@@ -313,6 +313,60 @@ fn tutorial_commands_give_the_outputs_shown() {
     );
 }
 
+/// Data rows (lines that start with a number) of an XFOIL `PACC` polar file.
+fn polar_rows(text: &str) -> Vec<String> {
+    text.lines()
+        .filter(|l| {
+            l.split_whitespace()
+                .next()
+                .is_some_and(|w| w.parse::<f64>().is_ok())
+        })
+        .map(|l| l.split_whitespace().collect::<Vec<_>>().join(" "))
+        .collect()
+}
+
+/// The tutorial's XFOIL step, run exactly as the tutorial's `sh` block writes it (in a scratch
+/// folder, with `$OLDPWD` the repository root, as after the `cd` it shows), must reproduce the
+/// committed polar point for point. Needs the Debian packages `xfoil` and `xvfb`; without them
+/// the test says so and checks only that the block is there.
+#[test]
+fn tutorial_xfoil_step_reproduces_the_committed_polar() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join(TUTORIAL)).expect("docs/tutorial.md is readable");
+    let line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("xvfb-run -a xfoil <"))
+        .expect("the tutorial shows the XFOIL command line");
+    let command = line.split(" #").next().unwrap().trim();
+    let have = |tool: &str| {
+        Command::new("sh")
+            .args(["-c", &format!("command -v {tool}")])
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    if !(have("xfoil") && have("xvfb-run")) {
+        eprintln!("skipped: xfoil and xvfb-run are not installed (apt-get install xfoil xvfb)");
+        return;
+    }
+    let scratch = tempfile::tempdir().unwrap();
+    let run = Command::new("timeout")
+        .args(["300", "sh", "-c", command])
+        .current_dir(scratch.path())
+        .env("OLDPWD", root)
+        .output()
+        .expect("run sh");
+    assert!(run.status.success(), "`{command}` failed: {run:?}");
+    let name = "naca4412_re3.0e5.txt";
+    let made = std::fs::read_to_string(scratch.path().join(name)).expect("XFOIL wrote the polar");
+    let committed = std::fs::read_to_string(root.join("aircraft/polars").join(name)).unwrap();
+    let (made, committed) = (polar_rows(&made), polar_rows(&committed));
+    assert!(!made.is_empty(), "XFOIL converged no point");
+    assert_eq!(
+        made, committed,
+        "XFOIL's polar differs from the committed one"
+    );
+}
+
 #[test]
 fn noise_level_numbers_compare_equal_and_real_changes_do_not() {
     assert!(same_line("beta_deg   6.83091e-15", "beta_deg -2.1e-16"));

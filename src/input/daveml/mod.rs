@@ -187,7 +187,7 @@ pub fn read_file(path: &Path) -> Result<DaveModel, DavemlError> {
     if meta.len() > MAX_FILE_BYTES as u64 {
         return Err(too_large(path, meta.len() as usize));
     }
-    let bytes = std::fs::read(path).map_err(|e| {
+    let bytes = crate::input::read_capped(path, MAX_FILE_BYTES as u64).map_err(|e| {
         DavemlError::file_level(
             DavemlErrorKind::Io,
             path,

@@ -52,7 +52,7 @@ pub(crate) fn file_bytes<'a>(v: &Value<'a>) -> Res<(PathBuf, Cow<'a, [u8]>)> {
         return Ok((v.src.dir.join(rel), Cow::Borrowed(*bytes)));
     }
     let p = existing_file(v)?;
-    let bytes = std::fs::read(&p)
+    let bytes = crate::input::read_capped(&p, crate::input::MAX_DATA_BYTES)
         .map_err(|e| v.error(ErrorKind::Io, format!("cannot read `{}`: {e}", p.display())))?;
     Ok((p, Cow::Owned(bytes)))
 }

@@ -28,12 +28,16 @@ use std::path::Path;
 
 /// Read and validate a vehicle file (aircraft or rocket).
 pub fn load_vehicle(path: &Path) -> Result<Vehicle, VehicleError> {
-    let bytes = std::fs::read(path).map_err(|e| {
+    let bytes = crate::input::read_capped(path, crate::input::MAX_VEHICLE_BYTES).map_err(|e| {
         VehicleError::plain(
             ErrorKind::Io,
             format!("cannot read the vehicle file `{}`: {e}", path.display()),
         )
-        .with_help(if path.exists() {
+        .with_help(if e.kind() == std::io::ErrorKind::InvalidData {
+            "a vehicle file is a few kB: is this the right path? (tables belong in the files it \
+             references)"
+                .to_string()
+        } else if path.exists() {
             "check the file's permissions".to_string()
         } else {
             "check the path (it is relative to the current directory)".to_string()
