@@ -348,6 +348,13 @@ impl Polar {
                 break;
             }
         }
+        // The reported line: one pass over the final window in index order, so the slope is
+        // the same to the last bit as a direct fit of that window.
+        let mut direct = [0.0f64; 5];
+        for i in lo..=hi {
+            add(&mut direct, i);
+        }
+        let (a, b) = line(&direct);
         LinearFit {
             slope_per_rad: a,
             intercept: b,
