@@ -898,6 +898,11 @@ pub(super) fn deflection_limits(v: &Value) -> Res<[f64; 2]> {
 }
 
 /// Derivative keys: (key, per angle?).
+/// |derivative| above which a warning is given, per rad.
+const DERIVATIVE_WARNED: f64 = 100.0;
+/// |derivative| above which the file is refused, per rad.
+const DERIVATIVE_REFUSED: f64 = 1e4;
+
 const DERIVATIVES: &[(&str, bool)] = &[
     ("CL0", false),
     ("CL_alpha", true),
@@ -1030,6 +1035,37 @@ fn derivatives(t: &Table) -> Res<Derivatives> {
         t.warn("CD0 is not given (zero parasite drag)");
     }
     let w = |k: &str, m: &str| t.src.warn(format!("derivatives.{k}"), m.to_string());
+    // Plausibility. The largest non-dimensional derivatives of the aircraft tabulated by
+    // Etkin & Reid (Dynamics of Flight, Appendix E) and Roskam (Airplane Flight Dynamics,
+    // Part I, Appendix B) are pitch-damping terms of order 10–40 per rad (Cm_q of the 747 at
+    // Mach 0.25: −20.7). Beyond 100 a value is almost surely a unit or sign slip and is
+    // warned about; beyond 10⁴ it would swamp every other term (and overflow the modal
+    // approximations), so it is refused.
+    for (k, _) in DERIVATIVES {
+        let Some(v) = t.get(k) else { continue };
+        let x = get(k)?;
+        if x.abs() > DERIVATIVE_REFUSED {
+            return Err(v
+                .error(
+                    ErrorKind::Implausible,
+                    format!(
+                        "{k} = {x:.3e} is far outside any aircraft's range (|{k}| ≤ \
+                         {DERIVATIVE_REFUSED:e})"
+                    ),
+                )
+                .with_help("non-dimensional derivatives are per radian and of order 0.01–40"));
+        }
+        if x.abs() > DERIVATIVE_WARNED {
+            w(
+                k,
+                &format!(
+                    "|{k}| = {:.4} is above {DERIVATIVE_WARNED}: no aircraft in Etkin's or \
+                     Roskam's tables comes near it (a per-degree value, or a dimensional one?)",
+                    x.abs()
+                ),
+            );
+        }
+    }
     if d.cl_alpha <= 0.0 {
         w(
             "CL_alpha",

@@ -175,6 +175,18 @@ fn plausibility() {
     );
     let e = err(&MINI.replace("CD0 = 0.02", "CD0 = -0.02"));
     assert!(e.message().contains("CD0"), "{e}");
+    // a derivative far outside any aircraft's: refused beyond 1e4, warned about beyond 100
+    let e = err(&MINI.replace("Cn_r = -0.1", "Cn_r = -1e100"));
+    assert_eq!(e.kind(), ErrorKind::Implausible);
+    assert!(e.message().contains("Cn_r"), "{e}");
+    let Vehicle::Aircraft(a) = parse(&MINI.replace("Cn_r = -0.1", "Cn_r = -300")).unwrap() else {
+        panic!()
+    };
+    assert!(
+        a.warnings.iter().any(|w| w.location == "derivatives.Cn_r"),
+        "{:?}",
+        a.warnings
+    );
 }
 
 #[test]
