@@ -15,7 +15,6 @@ use flightmech::analysis::performance::{
 use flightmech::model::{EngineKind, Propulsion};
 use flightmech::physics::atmosphere::geometric_to_geopotential_m;
 use flightmech::units::{FT_M, LBF_N, LB_KG};
-use nalgebra::Vector3;
 
 const W_LB: f64 = 73_000.0;
 
@@ -35,19 +34,29 @@ fn giv_mass_kg() -> f64 {
     W_LB * LB_KG
 }
 
-/// Two Tay 611-8 at 13,850 lb each, T = T0·σ^0.6 (this law reproduces APD's 15,371 lb at
-/// 30,000 ft to the pound). TSFC zero so the weight stays 73,000 lb as in APD's examples.
+/// The engines of `aircraft/gulfstream_iv.toml`: two Tay 611-8 at 13,850 lb each,
+/// T = T0·σ^0.6 (this law reproduces APD's 15,371 lb at 30,000 ft to the pound), with the
+/// TSFC replaced by `tsfc_kg_n_s` (zero keeps the weight at 73,000 lb as APD's examples do).
 fn giv_engines(tsfc_kg_n_s: f64) -> Propulsion {
-    Propulsion {
-        kind: EngineKind::Jet {
-            max_thrust_n: 2.0 * 13_850.0 * LBF_N,
-            tsfc_kg_n_s,
-        },
-        lapse: 0.6,
-        position_geom_m: Vector3::zeros(),
-        thrust_angle_rad: 0.0,
-        fuel_kg: 0.0,
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let Ok(flightmech::model::Vehicle::Aircraft(a)) =
+        flightmech::input::vehicle::load_vehicle(&root.join(GIV))
+    else {
+        panic!("{GIV} loads as an aircraft");
+    };
+    let mut p = a.propulsion.clone();
+    match &mut p.kind {
+        EngineKind::Jet {
+            max_thrust_n,
+            tsfc_kg_n_s: t,
+        } => {
+            assert!((*max_thrust_n / LBF_N - 27_700.0).abs() < 1e-6);
+            *t = tsfc_kg_n_s;
+        }
+        other => panic!("{GIV}: a jet engine expected, got {other:?}"),
     }
+    assert_eq!(p.lapse, 0.6, "{GIV}: APD's lapse");
+    p
 }
 
 fn giv_model<'a>(drag: &'a ParabolicPolar, p: &'a Propulsion) -> PerformanceModel<'a> {
@@ -294,10 +303,36 @@ fn cli_range_csv_table() {
 }
 
 /// Climb of the G-IV with APD's inputs through the CLI (--polar, --mass, --max-mach 5 to
-/// drop the compressibility cap as APD does; the file's lapse is 1.0, not APD's 0.6, so only
-/// the sea-level value, where the lapse does not matter, is compared with APD: 179.9 ft/s).
+/// drop the compressibility cap as APD does) and the file's engine (σ^0.6, the lapse APD's
+/// own (T_A)max = 15,371 lb at 30,000 ft implies). Anderson, Aircraft Performance and Design
+/// (1999), Example 5.16 table, (R/C)max: 179.9 ft/s at sea level, 156.6 at 10,000 ft, 133.8 at
+/// 20,000 ft — printed to 0.1 ft/s, so 0.15 ft/s is the printed rounding plus half a digit.
+/// (The table's 58.2 ft/s at 50,000 ft is not compared: above the tropopause it is off APD's
+/// own linear fit, 53.9 ft/s, and ours, 43.8 ft/s, follows σ^0.6 of the US1976 density.)
+/// Time to climb to 30,000 ft: Example 5.17 reads 3.51 min (210.6 s) off the graph and
+/// Example 5.18 gets 3.61 min from the linear fit; the book notes the two differ by 2.8 %,
+/// which is the tolerance on the graphical value.
 #[test]
 fn cli_climb_giv_json() {
+    for (h_ft, rc_ft_s) in [(10_000.0, 156.6), (20_000.0, 133.8)] {
+        let v = json(&[
+            "climb",
+            GIV,
+            "--altitude",
+            &format!("{h_ft} ft"),
+            "--mass",
+            "73000 lb",
+            "--polar",
+            "0.015,0.08",
+            "--max-mach",
+            "5",
+        ]);
+        let rc = f(&v, "max_rate_of_climb_m_s") / FT_M;
+        assert!(
+            (rc - rc_ft_s).abs() <= 0.15,
+            "{h_ft} ft: {rc} ft/s vs APD {rc_ft_s}"
+        );
+    }
     let v = json(&[
         "climb",
         GIV,
@@ -316,7 +351,8 @@ fn cli_climb_giv_json() {
     assert!((rc - 179.9).abs() <= 0.15, "{rc}");
     let (abs, svc) = (f(&v, "absolute_ceiling_m"), f(&v, "service_ceiling_m"));
     assert!(svc < abs);
-    assert!(f(&v, "time_to_climb_s") > 0.0);
+    let t = f(&v, "time_to_climb_s");
+    assert!((t / 210.6 - 1.0).abs() <= 0.028, "{t} s vs APD 210.6 s");
     assert!(f(&v, "fuel_to_climb_kg") > 0.0);
     // Above the absolute ceiling: infeasible, exit 1, the ceiling named.
     let (c, err) = code(&[
@@ -453,18 +489,20 @@ mod plots {
                 "h = 6000 m",
                 "h = 9000 m",
                 "h = 12000 m",
+                "h = 15000 m",
+                "h = 18000 m",
                 "RC_max at V_y"
             ]
         );
         let abs = v["absolute_ceiling_m"].as_f64().unwrap();
         let svc = v["service_ceiling_m"].as_f64().unwrap();
-        // The G-IV's ceilings are 160 m apart: one label names both.
+        // The G-IV's ceilings are 108 m apart: one label names both.
         assert!(texts(&doc, "ref-label")
             .contains(&format!("service {svc:.0} m, absolute {abs:.0} m ceilings")));
-        // 5 curves + RC_max line + time line; 3 marker groups (V_y dots, RC_max points, time
+        // 7 curves + RC_max line + time line; 3 marker groups (V_y dots, RC_max points, time
         // points) plus the target marker absent (default target = service ceiling).
         let p = panels(&doc);
-        assert_eq!(p.iter().map(|x| x.1.len()).collect::<Vec<_>>(), [5, 1, 1]);
+        assert_eq!(p.iter().map(|x| x.1.len()).collect::<Vec<_>>(), [7, 1, 1]);
         for (frame, lines) in &p {
             for l in lines {
                 let vs = vertices(l.attribute("d").unwrap());
@@ -485,7 +523,7 @@ mod plots {
                 .children()
                 .filter(|c| c.has_tag_name("circle"))
                 .count(),
-            5
+            7
         );
         for (line, dot) in p[0]
             .1
@@ -561,7 +599,7 @@ mod plots {
                     .collect()
             })
             .collect();
-        assert_eq!(trows.len(), 8, "0 … 14 km every 2 km");
+        assert_eq!(trows.len(), 10, "0 … 18 km every 2 km (ceiling 18.4 km)");
         let mut total = 0;
         for t in &trows {
             let at: Vec<&Vec<String>> = rows
