@@ -1,22 +1,26 @@
-//! `flightmech rocket`: one trajectory (summary, events, ΔV budget, CSV time history), a
-//! Monte Carlo study (`--monte-carlo N --seed S [--shard K/N]`), or `rocket merge` of the
-//! studies' `runs.csv` files.
+//! `flightmech rocket`: one trajectory (summary, events, recovery, stability, ΔV budget, CSV
+//! time history), a Monte Carlo study (`--monte-carlo N --seed S [--shard K/N]`), or
+//! `rocket merge` of the studies' `runs.csv` files. The analysis builds the reports
+//! (`analysis::rocket::report`); this module parses the flags, calls it and renders.
 
-use super::common::{write_plot, Format, OutputArgs, PlotArgs};
+use super::common::{Format, OutputArgs, PlotArgs};
 use super::{CliError, Outcome};
 use crate::analysis::rocket::flight::{
-    fly, AirModel, Flight, FlightError, FlightEvent, FlightMode, Gravity, RocketModel, RunParams,
-    Settings, TrajectoryPoint,
+    fly, AirModel, Flight, FlightError, FlightEvent, FlightMode, Gravity, RocketModel, Settings,
+    TrajectoryPoint,
 };
 use crate::analysis::rocket::montecarlo::{
-    self, check_dispersion, ellipse_probability, ellipse_scale, parse_record, record_fields,
-    run_study, shard_range, study_statistics, RunRecord, Statistics, Study, Summary,
-    RUNS_CSV_HEADER, STUDY_CHUNK,
+    self, check_dispersion, ellipse_probability, parse_record, record_fields, run_study,
+    shard_range, study_statistics, RunRecord, Statistics, Study, RUNS_CSV_HEADER, STUDY_CHUNK,
 };
+use crate::analysis::rocket::report::{
+    study_source, trajectory_event, trajectory_fields, MarginOut, MonteCarloReport, RocketReport,
+    StudySource, TRAJECTORY_COLUMNS,
+};
+use crate::report::output::{to_json, write_atomic, AtomicFile};
 use crate::report::plot::{Ellipse as PlotEllipse, Figure, Legend, Panel, Series};
 use crate::report::table::{fixed, num, Table};
 use clap::Subcommand;
-use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -126,6 +130,14 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     }
     let model = RocketModel::new(&rocket)
         .map_err(|e| CliError::input_msg(format!("{}: {e}", path.display())))?;
+    if args.require_stability.is_some()
+        && model.static_stability(model.nominal.dry_mass_kg).is_none()
+    {
+        return Err(CliError::input_msg(format!(
+            "--require-stability needs the rocket's geometry ([rocket.nose], [[rocket.fins]], dry CG); {} has none",
+            path.display()
+        )));
+    }
     if let Some(n) = args.monte_carlo {
         let dispersion = rocket.dispersion.clone().unwrap_or_default();
         check_dispersion(&dispersion).map_err(CliError::input_msg)?;
@@ -153,23 +165,24 @@ fn time_flag(name: &str, text: &str) -> Result<f64, CliError> {
     }
 }
 
+/// An integrator tolerance in [lo, 1) (orient's bounds: rtol ≥ 1e-14, below which double
+/// precision cannot deliver it; atol in (0, 1)).
+fn tolerance(name: &str, v: f64, lo: f64) -> Result<f64, CliError> {
+    if v.is_finite() && v >= lo && v > 0.0 && v < 1.0 {
+        Ok(v)
+    } else {
+        Err(CliError::input_msg(format!(
+            "--{name} must be in [{lo:e}, 1), got {v}{}",
+            if v < 1e-14 && v > 0.0 && lo > 0.0 {
+                " (below what double precision can deliver)"
+            } else {
+                ""
+            }
+        )))
+    }
+}
+
 fn settings(a: &Args) -> Result<Settings, CliError> {
-    // The integrator tolerances' bounds are orient's: rtol in [1e-14, 1) (below 1e-14 double
-    // precision cannot deliver it), atol in (0, 1).
-    let tol = |name: &str, v: f64, lo: f64| {
-        if v.is_finite() && v >= lo && v > 0.0 && v < 1.0 {
-            Ok(v)
-        } else {
-            Err(CliError::input_msg(format!(
-                "--{name} must be in [{lo:e}, 1), got {v}{}",
-                if v < 1e-14 && v > 0.0 && lo > 0.0 {
-                    " (below what double precision can deliver)"
-                } else {
-                    ""
-                }
-            )))
-        }
-    };
     let dt = time_flag("dt", &a.dt)?;
     let t_max = time_flag("t-max", &a.t_max)?;
     if t_max > 1e7 {
@@ -191,8 +204,8 @@ fn settings(a: &Args) -> Result<Settings, CliError> {
             Gravity::InverseSquare
         },
         drag: !a.vacuum,
-        rtol: tol("rtol", a.rtol, 1e-14)?,
-        atol: tol("atol", a.atol, f64::MIN_POSITIVE)?,
+        rtol: tolerance("rtol", a.rtol, 1e-14)?,
+        atol: tolerance("atol", a.atol, f64::MIN_POSITIVE)?,
         t_max_s: t_max,
         output_dt_s: dt,
         mode: if a.six_dof {
@@ -206,24 +219,24 @@ fn settings(a: &Args) -> Result<Settings, CliError> {
     })
 }
 
-/// `--require-stability`: exit 1 when the ascent's minimum static margin is below it.
-fn require_stability(required: Option<f64>, f: &Flight) -> Result<(), CliError> {
+/// `--require-stability`: exit 1 when the ascent's minimum static margin is below it, with
+/// when and where.
+fn require_stability(required: Option<f64>, r: &RocketReport) -> Result<(), CliError> {
     let Some(req) = required else {
         return Ok(());
     };
-    let Some(s) = &f.stability else {
+    if r.stability.is_none() {
         return Err(CliError::input_msg(
             "--require-stability needs the rocket's geometry ([rocket.nose], [[rocket.fins]], dry CG); this file has none",
         ));
-    };
-    let m = &s.minimum;
-    if m.margin_cal < req {
-        return Err(CliError::infeasible(format!(
+    }
+    match r.stability_shortfall(req) {
+        Some(m) => Err(CliError::infeasible(format!(
             "the static margin falls to {:.3} cal at t = {:.3} s (altitude {:.1} m, Mach {:.3}; CG {:.4} m, CP {:.4} m from the nose), below the required {req} cal",
             m.margin_cal, m.t_s, m.altitude_m, m.mach, m.cg_m, m.cp_m
-        )));
+        ))),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 fn flight_error(e: FlightError) -> CliError {
@@ -234,20 +247,6 @@ fn flight_error(e: FlightError) -> CliError {
     }
 }
 
-/// CSV time-history columns.
-const TRAJECTORY_HEADER: [&str; 10] = [
-    "t_s",
-    "downrange_m",
-    "alt_m",
-    "v_m_s",
-    "mach",
-    "q_pa",
-    "mass_kg",
-    "thrust_n",
-    "drag_n",
-    "gamma_deg",
-];
-
 fn single(
     args: &Args,
     path: &Path,
@@ -256,57 +255,7 @@ fn single(
 ) -> Result<Outcome, CliError> {
     let mut track = args.plot.plot.as_ref().map(|_| Track::default());
     let flight = match &args.output.output {
-        Some(file) => {
-            let f = std::fs::File::create(file)
-                .map_err(|e| CliError::io(&format!("cannot create {}", file.display()), e))?;
-            let mut w = csv::Writer::from_writer(std::io::BufWriter::new(f));
-            let mut err: Option<csv::Error> = None;
-            if let Err(e) = w.write_record(TRAJECTORY_HEADER) {
-                err = Some(e);
-            }
-            // One reusable buffer: no allocation per row once it has grown.
-            let mut buf = String::with_capacity(32);
-            let mut sink = |p: &TrajectoryPoint| {
-                if let Some(tr) = track.as_mut() {
-                    tr.push(p);
-                }
-                if err.is_some() {
-                    return;
-                }
-                for v in [
-                    p.t_s,
-                    p.downrange_m,
-                    p.altitude_m,
-                    p.speed_m_s,
-                    p.mach,
-                    p.q_pa,
-                    p.mass_kg,
-                    p.thrust_n,
-                    p.drag_n,
-                    p.gamma_rad.to_degrees(),
-                ] {
-                    buf.clear();
-                    let _ = write!(buf, "{v:?}");
-                    if let Err(e) = w.write_field(buf.as_bytes()) {
-                        err = Some(e);
-                        return;
-                    }
-                }
-                if let Err(e) = w.write_record(None::<&[u8]>) {
-                    err = Some(e);
-                }
-            };
-            let flight = fly(model, &model.nominal, settings, Some(&mut sink));
-            if let Some(e) = err {
-                return Err(CliError::input_msg(format!(
-                    "writing {}: {e}",
-                    file.display()
-                )));
-            }
-            w.flush()
-                .map_err(|e| CliError::io(&format!("writing {}", file.display()), e))?;
-            flight
-        }
+        Some(file) => fly_to_csv(model, settings, file, &mut track)?,
         None => match track.as_mut() {
             Some(tr) => fly(
                 model,
@@ -315,28 +264,86 @@ fn single(
                 Some(&mut |p: &TrajectoryPoint| tr.push(p)),
             ),
             None => fly(model, &model.nominal, settings, None),
-        },
-    }
-    .map_err(flight_error)?;
+        }
+        .map_err(flight_error)?,
+    };
     for w in &flight.warnings {
         eprintln!("warning: {w}");
     }
+    let report = RocketReport::new(&path.display().to_string(), model, settings, &flight);
     if let (Some(tr), Some(file)) = (&track, &args.plot.plot) {
-        write_plot(&flight_figure(&model.name, tr, &flight), file)?;
+        save_plot(
+            &flight_figure(&report, tr, &flight, args.require_stability),
+            file,
+        )?;
     }
     let text = match args.output.format {
-        Format::Json => {
-            let mut s = serde_json::to_string_pretty(&flight_json(path, model, settings, &flight))
-                .map_err(|e| CliError::numerical(e.to_string()))?;
-            s.push('\n');
-            s
-        }
-        Format::Csv => events_csv(&flight),
-        Format::Table => flight_table(model, &flight),
+        Format::Json => json_text("rocket", &report)?,
+        Format::Csv => events_csv(&report),
+        Format::Table => flight_table(&report),
     };
     print(&text)?;
-    require_stability(args.require_stability, &flight)?;
+    require_stability(args.require_stability, &report)?;
     Ok(Outcome::Success)
+}
+
+/// Fly the nominal rocket, streaming its time history into `file` (CSV, the columns of
+/// [`TRAJECTORY_COLUMNS`] and `event`; written to a temporary file, renamed when the
+/// flight succeeded) and into the plot's track.
+fn fly_to_csv(
+    model: &RocketModel,
+    settings: &Settings,
+    file: &Path,
+    track: &mut Option<Track>,
+) -> Result<Flight, CliError> {
+    let out = AtomicFile::create(file)
+        .map_err(|e| CliError::io(&format!("cannot create {}", file.display()), e))?;
+    let mut w = csv::Writer::from_writer(out);
+    let mut err: Option<csv::Error> = None;
+    let header = TRAJECTORY_COLUMNS.iter().copied().chain(["event"]);
+    if let Err(e) = w.write_record(header) {
+        err = Some(e);
+    }
+    // One reusable buffer: no allocation per row once it has grown.
+    let mut buf = String::with_capacity(32);
+    let mut sink = |p: &TrajectoryPoint| {
+        if let Some(tr) = track.as_mut() {
+            tr.push(p);
+        }
+        if err.is_none() {
+            if let Err(e) = write_sample(&mut w, &mut buf, p) {
+                err = Some(e);
+            }
+        }
+    };
+    let flight = fly(model, &model.nominal, settings, Some(&mut sink)).map_err(flight_error)?;
+    let failed =
+        |e: &dyn std::fmt::Display| CliError::input_msg(format!("writing {}: {e}", file.display()));
+    if let Some(e) = err {
+        return Err(failed(&e));
+    }
+    let out = w.into_inner().map_err(|e| failed(e.error()))?;
+    out.commit()
+        .map_err(|e| CliError::io(&format!("writing {}", file.display()), e))?;
+    Ok(flight)
+}
+
+/// One CSV row of the time history: full precision, an empty field where a quantity is
+/// not defined (or not finite — never a NaN as a value).
+fn write_sample<W: Write>(
+    w: &mut csv::Writer<W>,
+    buf: &mut String,
+    p: &TrajectoryPoint,
+) -> csv::Result<()> {
+    for v in trajectory_fields(p) {
+        buf.clear();
+        if let Some(v) = v.filter(|v| v.is_finite()) {
+            let _ = write!(buf, "{v:?}");
+        }
+        w.write_field(buf.as_bytes())?;
+    }
+    w.write_field(trajectory_event(p))?;
+    w.write_record(None::<&[u8]>)
 }
 
 fn print(text: &str) -> Result<(), CliError> {
@@ -346,133 +353,28 @@ fn print(text: &str) -> Result<(), CliError> {
         .map_err(|e| CliError::io("writing stdout", e))
 }
 
-/// JSON number, or null when not finite (never a NaN as an answer).
-fn jn(v: f64) -> Value {
-    if v.is_finite() {
-        json!(v)
-    } else {
-        Value::Null
-    }
+/// A report as pretty JSON in the project's envelope, with a final newline.
+fn json_text<R: serde::Serialize>(command: &str, report: &R) -> Result<String, CliError> {
+    let mut s = to_json(command, report).map_err(|e| CliError::numerical(e.to_string()))?;
+    s.push('\n');
+    Ok(s)
 }
 
-fn event_json(e: &FlightEvent) -> Value {
-    json!({
-        "event": e.kind.key(),
-        "t_s": jn(e.t_s),
-        "altitude_m": jn(e.altitude_m),
-        "east_m": jn(e.east_m),
-        "north_m": jn(e.north_m),
-        "downrange_m": jn(e.downrange_m),
-        "speed_m_s": jn(e.speed_m_s),
-        "vertical_speed_m_s": jn(e.vertical_speed_m_s),
-        "airspeed_m_s": jn(e.airspeed_m_s),
-        "mach": jn(e.mach),
-        "q_pa": jn(e.q_pa),
-        "mass_kg": jn(e.mass_kg),
-    })
+/// Write a figure's SVG to `path` (a temporary file renamed on success).
+fn save_plot(figure: &Figure, path: &Path) -> Result<(), CliError> {
+    let svg = figure.to_svg().map_err(CliError::numerical)?;
+    write_atomic(path, svg.as_bytes())
+        .map_err(|e| CliError::io(&format!("cannot write {}", path.display()), e))
 }
 
-fn launch_json(model: &RocketModel, p: &RunParams) -> Value {
-    json!({
-        "site_altitude_m": model.site_altitude_m,
-        "rail_length_m": model.rail_length_m,
-        "elevation_deg": p.elevation_rad.to_degrees(),
-        "heading_deg": p.heading_rad.to_degrees(),
-        "wind_speed_m_s": p.wind_speed_m_s,
-        "wind_from_deg": p.wind_from_rad.to_degrees(),
-        "temperature_offset_k": model.temperature_offset_k,
-        "dry_mass_kg": p.dry_mass_kg,
-    })
-}
-
-fn settings_json(s: &Settings) -> Value {
-    json!({
-        "integrator": "dopri5",
-        "rtol": s.rtol,
-        "atol": s.atol,
-        "dt_s": s.output_dt_s,
-        "t_max_s": s.t_max_s,
-        "gravity": match s.gravity { Gravity::InverseSquare => "inverse_square", Gravity::Constant => "constant" },
-        "drag": s.drag,
-        "frame": "ENU at the rail foot (x east, y north, z up)",
-    })
-}
-
-fn flight_json(path: &Path, model: &RocketModel, s: &Settings, f: &Flight) -> Value {
-    let last_bo = f.burnouts.last();
-    let sum = |g: fn(&crate::analysis::rocket::flight::StageBudget) -> f64| -> f64 {
-        f.stages.iter().map(g).sum()
-    };
-    let stages: Vec<Value> = f
-        .stages
-        .iter()
-        .map(|b| {
-            json!({
-                "stage": b.stage,
-                "motor": model.stages[b.stage - 1].motor_name,
-                "ignition_time_s": b.ignition_time_s,
-                "burnout_time_s": b.burnout_time_s,
-                "ignition_mass_kg": b.ignition_mass_kg,
-                "burnout_mass_kg": b.burnout_mass_kg,
-                "separation_mass_kg": model.stages[b.stage - 1].separation_mass_kg,
-                "isp_s": b.isp_s,
-                "total_impulse_n_s": b.total_impulse_n_s,
-                "delta_v_ideal_m_s": b.delta_v_ideal_m_s,
-                "delta_v_delivered_m_s": jn(b.delta_v_delivered_m_s),
-                "gravity_loss_m_s": jn(b.gravity_loss_m_s),
-                "drag_loss_m_s": jn(b.drag_loss_m_s),
-                "steering_loss_m_s": jn(b.steering_loss_m_s),
-                "delta_v_flown_m_s": jn(b.delta_v_flown_m_s),
-            })
-        })
-        .collect();
-    json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "command": "rocket",
-        "vehicle": model.name,
-        "file": path.display().to_string(),
-        "settings": settings_json(s),
-        "launch": launch_json(model, &f.params),
-        "lift_off_mass_kg": f.lift_off_mass_kg,
-        "apogee_m": f.apogee.map(|a| jn(a.altitude_m)),
-        "apogee_asl_m": f.apogee.map(|a| jn(a.altitude_m + model.site_altitude_m)),
-        "apogee_time_s": f.apogee.map(|a| jn(a.t_s)),
-        "apogee_downrange_m": f.apogee.map(|a| jn(a.downrange_m)),
-        "max_q_pa": jn(f.max_q.q_pa),
-        "max_q_time_s": jn(f.max_q.t_s),
-        "max_speed_m_s": jn(f.max_speed.speed_m_s),
-        "max_speed_time_s": jn(f.max_speed.t_s),
-        "max_mach": jn(f.max_mach.mach),
-        "max_mach_time_s": jn(f.max_mach.t_s),
-        "rail_exit_speed_m_s": f.rail_exit.map(|r| jn(r.speed_m_s)),
-        "rail_exit_time_s": f.rail_exit.map(|r| jn(r.t_s)),
-        "burnout_time_s": last_bo.map(|b| jn(b.t_s)),
-        "burnout_speed_m_s": last_bo.map(|b| jn(b.speed_m_s)),
-        "burnout_altitude_m": last_bo.map(|b| jn(b.altitude_m)),
-        "impact_time_s": f.impact.map(|i| jn(i.t_s)),
-        "impact_range_m": f.impact.map(|i| jn(i.downrange_m)),
-        "impact_east_m": f.impact.map(|i| jn(i.east_m)),
-        "impact_north_m": f.impact.map(|i| jn(i.north_m)),
-        "impact_speed_m_s": f.impact.map(|i| jn(i.speed_m_s)),
-        "delta_v_ideal_m_s": jn(f.delta_v_ideal_m_s),
-        "delta_v_delivered_m_s": jn(sum(|b| b.delta_v_delivered_m_s)),
-        "gravity_loss_m_s": jn(sum(|b| b.gravity_loss_m_s)),
-        "drag_loss_m_s": jn(sum(|b| b.drag_loss_m_s)),
-        "steering_loss_m_s": jn(sum(|b| b.steering_loss_m_s)),
-        "stages": stages,
-        "events": f.events.iter().map(event_json).collect::<Vec<_>>(),
-        "warnings": f.warnings,
-        "solver": { "steps_accepted": f.steps_accepted, "steps_rejected": f.steps_rejected, "rhs_evals": f.rhs_evals },
-    })
-}
-
-fn events_csv(f: &Flight) -> String {
+fn events_csv(r: &RocketReport) -> String {
     let mut s =
         String::from("event,t_s,alt_m,downrange_m,v_m_s,vertical_speed_m_s,mach,q_pa,mass_kg\n");
-    for e in &f.events {
-        s.push_str(&format!(
-            "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}\n",
-            e.kind.key(),
+    for e in &r.events {
+        let _ = writeln!(
+            s,
+            "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
+            e.event,
             e.t_s,
             e.altitude_m,
             e.downrange_m,
@@ -481,33 +383,78 @@ fn events_csv(f: &Flight) -> String {
             e.mach,
             e.q_pa,
             e.mass_kg
-        ));
+        );
     }
     s
 }
 
-/// Fixed decimals, with values that round to zero shown as 0 (no "-0.000").
+/// Fixed decimals, with values that round to zero shown as 0 (no "-0.000"); "—" for a
+/// missing or non-finite value.
 fn fx(v: f64, decimals: usize) -> String {
-    if v.is_finite() && v.abs() < 0.5 * 10f64.powi(-(decimals as i32)) {
+    if !v.is_finite() {
+        return "—".into();
+    }
+    if v.abs() < 0.5 * 10f64.powi(-(decimals as i32)) {
         return fixed(0.0, decimals);
     }
     fixed(v, decimals)
 }
 
-fn flight_table(model: &RocketModel, f: &Flight) -> String {
-    let mut out = String::new();
-    let p = &f.params;
-    out.push_str(&format!(
-        "{}: lift-off mass {} kg, site {} m ASL, rail {} m at {}° heading {}°, wind {} m/s from {}°\n\n",
-        model.name,
-        num(f.lift_off_mass_kg, 6),
-        num(model.site_altitude_m, 6),
-        num(model.rail_length_m, 4),
-        num(p.elevation_rad.to_degrees(), 4),
-        num(p.heading_rad.to_degrees(), 4),
-        num(p.wind_speed_m_s, 3),
-        num(p.wind_from_rad.to_degrees(), 4),
-    ));
+/// [`fx`] of an optional value.
+fn fo(v: Option<f64>, decimals: usize) -> String {
+    fx(v.unwrap_or(f64::NAN), decimals)
+}
+
+/// The summary for people: the run's header, events, ΔV budget, recovery, landing,
+/// stability and angle of attack.
+fn flight_table(r: &RocketReport) -> String {
+    let l = &r.launch;
+    let mut out = format!(
+        "{}: {}; lift-off mass {} kg, site {} m ASL, rail {} m at {}° heading {}°, wind {} m/s from {}°{}\n\n",
+        r.vehicle,
+        r.mode_label,
+        num(r.lift_off_mass_kg, 6),
+        num(l.site_altitude_m, 6),
+        num(l.rail_length_m, 4),
+        num(l.elevation_deg, 4),
+        num(l.heading_deg, 4),
+        num(l.wind_speed_m_s, 3),
+        num(l.wind_from_deg, 4),
+        if l.wind_profile_rows > 1 {
+            format!(" at the ground ({}-row profile)", l.wind_profile_rows)
+        } else {
+            String::new()
+        },
+    );
+    out.push_str(&events_table(r));
+    out.push('\n');
+    out.push_str(&budget_table(r));
+    if !r.parachutes.is_empty() {
+        out.push('\n');
+        out.push_str(&recovery_table(r));
+    }
+    if let Some(s) = landing_line(r) {
+        out.push('\n');
+        out.push_str(&s);
+    }
+    if r.stability.is_some() {
+        out.push('\n');
+        out.push_str(&stability_table(r));
+    }
+    if let Some(a) = &r.max_angle_of_attack {
+        let _ = writeln!(
+            out,
+            "\nMaximum angle of attack {}° at t = {} s (altitude {} m, airspeed {} m/s)",
+            fx(a.alpha_deg, 3),
+            fx(a.t_s, 3),
+            fx(a.altitude_m, 1),
+            fx(a.airspeed_m_s, 2)
+        );
+    }
+    out
+}
+
+fn events_table(r: &RocketReport) -> String {
     let mut t = Table::new([
         "event",
         "t_s",
@@ -519,9 +466,9 @@ fn flight_table(model: &RocketModel, f: &Flight) -> String {
         "mass_kg",
     ])
     .with_title("Events (altitude above the site)");
-    for e in &f.events {
+    for e in &r.events {
         t.push([
-            e.kind.label(),
+            e.label.clone(),
             fx(e.t_s, 4),
             fx(e.altitude_m, 3),
             fx(e.downrange_m, 3),
@@ -531,8 +478,10 @@ fn flight_table(model: &RocketModel, f: &Flight) -> String {
             num(e.mass_kg, 7),
         ]);
     }
-    out.push_str(&t.render());
-    out.push('\n');
+    t.render()
+}
+
+fn budget_table(r: &RocketReport) -> String {
     let mut b = Table::new([
         "stage",
         "isp_s",
@@ -544,7 +493,7 @@ fn flight_table(model: &RocketModel, f: &Flight) -> String {
         "dv_flown_m_s",
     ])
     .with_title("ΔV budget (Tsiolkovsky beside flown)");
-    for s in &f.stages {
+    for s in &r.stages {
         b.push([
             s.stage.to_string(),
             fx(s.isp_s, 2),
@@ -556,23 +505,116 @@ fn flight_table(model: &RocketModel, f: &Flight) -> String {
             fx(s.delta_v_flown_m_s, 3),
         ]);
     }
-    if f.stages.len() > 1 {
-        let s = |g: fn(&crate::analysis::rocket::flight::StageBudget) -> f64| {
-            fx(f.stages.iter().map(g).sum::<f64>(), 3)
-        };
+    if r.stages.len() > 1 {
+        let flown: f64 = r.stages.iter().map(|s| s.delta_v_flown_m_s).sum();
         b.push([
             "total".to_string(),
             String::new(),
-            s(|x| x.delta_v_ideal_m_s),
-            s(|x| x.delta_v_delivered_m_s),
-            s(|x| x.gravity_loss_m_s),
-            s(|x| x.drag_loss_m_s),
-            s(|x| x.steering_loss_m_s),
-            s(|x| x.delta_v_flown_m_s),
+            fx(r.delta_v_ideal_m_s, 3),
+            fx(r.delta_v_delivered_m_s, 3),
+            fx(r.gravity_loss_m_s, 3),
+            fx(r.drag_loss_m_s, 3),
+            fx(r.steering_loss_m_s, 3),
+            fx(flown, 3),
         ]);
     }
-    out.push_str(&b.render());
-    out
+    b.render()
+}
+
+/// Each device: trigger, deployment (trigger + lag), the descent rate when the next device
+/// deploys or at landing beside the equilibrium √(2 m g/(ρ C_D·S)); a device that never
+/// deployed says why under the table.
+fn recovery_table(r: &RocketReport) -> String {
+    let mut t = Table::new([
+        "device",
+        "cd_s_m2",
+        "trigger",
+        "trigger_t_s",
+        "deploy_t_s",
+        "deploy_alt_m",
+        "deploy_airspeed_m_s",
+        "open_t_s",
+        "descent_rate_m_s",
+        "terminal_speed_m_s",
+    ])
+    .with_title("Recovery (descent rate positive down, at the next deployment or at landing)");
+    let mut notes = String::new();
+    for p in &r.parachutes {
+        t.push([
+            p.name.clone(),
+            num(p.cd_s_m2, 4),
+            p.trigger.clone(),
+            fo(p.trigger_time_s, 3),
+            fo(p.deployment_time_s, 3),
+            fo(p.deployment_altitude_m, 1),
+            fo(p.deployment_airspeed_m_s, 2),
+            fo(p.inflated_time_s, 3),
+            fo(p.descent_rate_m_s, 3),
+            fo(p.terminal_speed_m_s, 3),
+        ]);
+        if let Some(why) = &p.never_deployed {
+            let _ = writeln!(notes, "{} never deployed: {why}", p.name);
+        }
+    }
+    let mut s = t.render();
+    s.push_str(&notes);
+    s
+}
+
+fn landing_line(r: &RocketReport) -> Option<String> {
+    let l = r.landing.as_ref()?;
+    Some(format!(
+        "Landing at t = {} s, {} m east and {} m north of the rail ({} m away), {} m/s ({} m/s vertical){}; drift from the apogee's ground point {} m\n",
+        fx(l.time_s, 3),
+        fx(l.east_m, 2),
+        fx(l.north_m, 2),
+        fx(l.range_m, 2),
+        fx(l.speed_m_s, 3),
+        fx(l.vertical_speed_m_s, 3),
+        match &l.under_parachute {
+            Some(p) => format!(" under {p}"),
+            None => " with no canopy open".into(),
+        },
+        fx(l.drift_m, 2),
+    ))
+}
+
+fn stability_table(r: &RocketReport) -> String {
+    let Some(s) = &r.stability else {
+        return String::new();
+    };
+    let mut t = Table::new([
+        "point", "t_s", "alt_m", "mach", "cg_m", "cp_m", "cn_alpha_1_rad", "margin_cal",
+    ])
+    .with_title(format!(
+        "Static stability (stations aft of the nose tip, calibre {} m; Barrowman at Mach 0: CNα {} /rad, CP {} m, CG {} m full, {} m empty)",
+        num(s.reference_diameter_m, 4),
+        num(s.cn_alpha_per_rad, 5),
+        fx(s.cp_m, 4),
+        fx(s.cg_lift_off_m, 4),
+        fx(s.cg_burnout_m, 4),
+    ));
+    let mut row = |name: &str, m: &MarginOut| {
+        t.push([
+            name.to_string(),
+            fx(m.t_s, 3),
+            fx(m.altitude_m, 1),
+            fx(m.mach, 4),
+            fx(m.cg_m, 4),
+            fx(m.cp_m, 4),
+            num(m.cn_alpha_per_rad, 5),
+            fx(m.margin_cal, 3),
+        ]);
+    };
+    row("lift-off", &s.lift_off);
+    if let Some(m) = &s.rail_exit {
+        row("rail exit", m);
+    }
+    if let Some(m) = &s.burnout {
+        row("burnout", m);
+    }
+    row("minimum", &s.minimum);
+    t.render()
 }
 
 fn parse_shard(s: &str) -> Result<(u64, u64), CliError> {
@@ -590,6 +632,88 @@ fn parse_shard(s: &str) -> Result<(u64, u64), CliError> {
     Ok((k, n))
 }
 
+/// Most runs of one invocation (a study holds about 200 bytes per successful run).
+const MAX_RUNS: u64 = 10_000_000;
+/// Most worker threads.
+const MAX_THREADS: usize = 1024;
+
+/// A progress bar of `count` flights on stderr, only on a terminal and for a study long
+/// enough to need one.
+fn progress_bar(count: u64) -> Option<indicatif::ProgressBar> {
+    if !(std::io::stderr().is_terminal() && count >= 50) {
+        return None;
+    }
+    let pb = indicatif::ProgressBar::new(count);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} flights {elapsed_precise} (eta {eta})",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    Some(pb)
+}
+
+/// runs.csv being written: a temporary file renamed when the study has finished.
+struct RunsFile {
+    w: csv::Writer<AtomicFile>,
+    path: PathBuf,
+}
+
+impl RunsFile {
+    fn create(path: &Path) -> Result<RunsFile, CliError> {
+        let out = AtomicFile::create(path)
+            .map_err(|e| CliError::io(&format!("cannot create {}", path.display()), e))?;
+        let mut f = RunsFile {
+            w: csv::Writer::from_writer(out),
+            path: path.to_path_buf(),
+        };
+        f.w.write_record(RUNS_CSV_HEADER).map_err(|e| f.error(e))?;
+        Ok(f)
+    }
+    fn error(&self, e: impl std::fmt::Display) -> CliError {
+        CliError::input_msg(format!("writing {}: {e}", self.path.display()))
+    }
+    fn write(
+        &mut self,
+        fields: impl IntoIterator<Item = impl AsRef<[u8]>>,
+    ) -> Result<(), CliError> {
+        self.w.write_record(fields).map_err(|e| self.error(e))
+    }
+    fn flush(&mut self) -> Result<(), CliError> {
+        self.w.flush().map_err(|e| self.error(e))
+    }
+    fn commit(self) -> Result<(), CliError> {
+        let path = self.path.clone();
+        let out = self.w.into_inner().map_err(|e| {
+            CliError::input_msg(format!("writing {}: {}", path.display(), e.error()))
+        })?;
+        out.commit()
+            .map_err(|e| CliError::io(&format!("writing {}", path.display()), e))
+    }
+}
+
+/// Run `work` on `threads` worker threads (None: all cores).
+fn in_pool<T: Send>(
+    threads: Option<usize>,
+    work: impl FnOnce() -> T + Send,
+) -> Result<T, CliError> {
+    match threads {
+        Some(t) => {
+            if t == 0 || t > MAX_THREADS {
+                return Err(CliError::input_msg(format!(
+                    "--threads {t}: give 1 … {MAX_THREADS}"
+                )));
+            }
+            Ok(rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .map_err(|e| CliError::input_msg(format!("--threads {t}: {e}")))?
+                .install(work))
+        }
+        None => Ok(work()),
+    }
+}
+
 fn monte_carlo(
     args: &Args,
     model: &RocketModel,
@@ -600,127 +724,84 @@ fn monte_carlo(
     if runs == 0 {
         return Err(CliError::input_msg("--monte-carlo needs at least one run"));
     }
-    let (k, n) = match &args.shard {
-        Some(s) => parse_shard(s)?,
-        None => (1, 1),
-    };
-    let range = shard_range(runs, k, n);
-    let count = range.end - range.start;
-    let bar = if std::io::stderr().is_terminal() && count >= 50 {
-        let pb = indicatif::ProgressBar::new(count);
-        pb.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} flights {elapsed_precise} (eta {eta})",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        Some(pb)
-    } else {
-        None
-    };
-    let progress = || {
-        if let Some(b) = &bar {
-            b.inc(1);
-        }
-    };
     if runs > MAX_RUNS {
         return Err(CliError::input_msg(format!(
             "--monte-carlo {runs}: at most {MAX_RUNS} runs per invocation; split the study with --shard"
         )));
     }
-    // runs.csv is written as the runs finish (in run order, a chunk at a time).
-    let mut writer = match &args.output.output {
-        Some(file) => {
-            let f = std::fs::File::create(file)
-                .map_err(|e| CliError::io(&format!("cannot create {}", file.display()), e))?;
-            let mut w = csv::Writer::from_writer(std::io::BufWriter::new(f));
-            w.write_record(RUNS_CSV_HEADER)
-                .map_err(|e| CliError::input_msg(format!("writing {}: {e}", file.display())))?;
-            Some((w, file.clone()))
+    let (k, n) = match &args.shard {
+        Some(s) => parse_shard(s)?,
+        None => (1, 1),
+    };
+    let range = shard_range(runs, k, n);
+    let bar = progress_bar(range.end - range.start);
+    let progress = || {
+        if let Some(b) = &bar {
+            b.inc(1);
         }
+    };
+    // runs.csv is written as the runs finish (in run order, a chunk at a time).
+    let mut file = match &args.output.output {
+        Some(p) => Some(RunsFile::create(p)?),
         None => None,
     };
     let mut on_record = |r: &RunRecord| -> Result<(), CliError> {
-        if let Some((w, file)) = writer.as_mut() {
-            let err =
-                |e: csv::Error| CliError::input_msg(format!("writing {}: {e}", file.display()));
-            w.write_record(record_fields(r)).map_err(err)?;
+        if let Some(f) = file.as_mut() {
+            f.write(record_fields(r))?;
             if r.run + 1 == range.end || (r.run + 1 - range.start) % STUDY_CHUNK == 0 {
-                w.flush()
-                    .map_err(|e| CliError::io(&format!("writing {}", file.display()), e))?;
+                f.flush()?;
             }
         }
         Ok(())
     };
-    let mut work = || {
+    let (seed, r) = (args.seed, range.clone());
+    let study = in_pool(args.threads, || {
         run_study(
             model,
             settings,
             dispersion,
-            args.seed,
-            range.clone(),
+            seed,
+            r,
             runs,
             &progress,
             &mut on_record,
         )
-    };
-    let study = match args.threads {
-        Some(t) => {
-            if t == 0 || t > MAX_THREADS {
-                return Err(CliError::input_msg(format!(
-                    "--threads {t}: give 1 … {MAX_THREADS}"
-                )));
-            }
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(t)
-                .build()
-                .map_err(|e| CliError::input_msg(format!("--threads {t}: {e}")))?
-                .install(work)
-        }
-        None => work(),
-    }?;
+    })??;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    if let Some((mut w, file)) = writer {
-        w.flush()
-            .map_err(|e| CliError::io(&format!("writing {}", file.display()), e))?;
+    if let Some(f) = file {
+        f.commit()?;
     }
-    for (run, m) in study.failures.iter().take(5) {
-        eprintln!("warning: run {run} failed: {m}");
-    }
-    if study.failed > 5 {
-        eprintln!("warning: {} runs failed in all", study.failed);
-    }
+    let source = study_source(model, settings, args.seed, runs, (k, n), range.clone());
+    study_output(args, model, settings, source, &study)
+}
+
+/// The failures warned about, the summary printed and the plot drawn of a finished study.
+fn study_output(
+    args: &Args,
+    model: &RocketModel,
+    settings: &Settings,
+    source: StudySource,
+    study: &Study,
+) -> Result<Outcome, CliError> {
+    warn_failures(study);
     if study.runs == 0 {
         // More shards than runs: this shard holds none. A valid, empty result.
         eprintln!(
-            "warning: shard {k}/{n} of a {runs}-run study holds no run (runs {}..{}); the result is empty",
-            range.start, range.end
+            "warning: shard {} of a {}-run study holds no run; the result is empty",
+            source.shard.as_deref().unwrap_or("?"),
+            source.runs_total
         );
-        print(&empty_study(
+        print(&render_study(
             args.output.format,
-            model,
-            args.seed,
-            runs,
-            k,
-            n,
-        ))?;
+            &MonteCarloReport::empty(source),
+        )?)?;
         return Ok(Outcome::Success);
     }
-    let stats = study_statistics(&study).ok_or_else(|| {
+    let stats = study_statistics(study).ok_or_else(|| {
         CliError::infeasible(format!("all {} Monte Carlo runs failed", study.runs))
     })?;
-    let header = json!({
-        "vehicle": model.name,
-        "seed": args.seed,
-        "runs_total": runs,
-        "shard": format!("{k}/{n}"),
-        "run_first": range.start,
-        "run_last": range.end.saturating_sub(1),
-        "settings": settings_json(settings),
-        "launch_nominal": launch_json(model, &model.nominal),
-    });
     if let Some(file) = &args.plot.plot {
         // The nominal rocket's landing, for reference (one more flight, no history).
         let nominal = fly(model, &model.nominal, settings, None)
@@ -733,42 +814,19 @@ fn monte_carlo(
             st_runs(&stats),
             args.seed
         );
-        write_plot(&study_figure(&title, &study, &stats, nominal)?, file)?;
+        save_plot(&study_figure(&title, study, &stats, nominal)?, file)?;
     }
-    print(&render_stats(args.output.format, header, &stats)?)?;
+    let report = MonteCarloReport::new(source, &stats);
+    print(&render_study(args.output.format, &report)?)?;
     Ok(Outcome::Success)
 }
 
-/// Most runs of one invocation (a study holds about 200 bytes per successful run).
-const MAX_RUNS: u64 = 10_000_000;
-/// Most worker threads.
-const MAX_THREADS: usize = 1024;
-
-/// The summary of a shard that holds no run.
-fn empty_study(
-    format: Format,
-    model: &RocketModel,
-    seed: u64,
-    runs: u64,
-    k: u64,
-    n: u64,
-) -> String {
-    match format {
-        Format::Json => {
-            let v = json!({
-                "version": env!("CARGO_PKG_VERSION"),
-                "command": "rocket monte-carlo",
-                "vehicle": model.name,
-                "seed": seed,
-                "runs_total": runs,
-                "shard": format!("{k}/{n}"),
-                "runs": 0,
-                "failed": 0,
-            });
-            format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default())
-        }
-        Format::Csv => "quantity,n,mean,sd,min,p05,p50,p95,max\n".to_string(),
-        Format::Table => format!("Monte Carlo: shard {k}/{n} of {runs} runs holds no run\n"),
+fn warn_failures(study: &Study) {
+    for (run, m) in study.failures.iter().take(5) {
+        eprintln!("warning: run {run} failed: {m}");
+    }
+    if study.failed > 5 {
+        eprintln!("warning: {} runs failed in all", study.failed);
     }
 }
 
@@ -780,121 +838,74 @@ fn st_runs(st: &Statistics) -> String {
     }
 }
 
-/// Write rows (CSV fields, already in their final text) under the runs.csv header.
-fn write_rows(file: &Path, rows: &[Vec<String>]) -> Result<(), CliError> {
-    let f = std::fs::File::create(file)
-        .map_err(|e| CliError::io(&format!("cannot create {}", file.display()), e))?;
-    let mut w = csv::Writer::from_writer(std::io::BufWriter::new(f));
-    let err = |e: csv::Error| CliError::input_msg(format!("writing {}: {e}", file.display()));
-    w.write_record(RUNS_CSV_HEADER).map_err(err)?;
-    for r in rows {
-        w.write_record(r).map_err(err)?;
-    }
-    w.flush()
-        .map_err(|e| CliError::io(&format!("writing {}", file.display()), e))
-}
+/// Header of the Monte Carlo summary CSV.
+const STUDY_CSV_HEADER: &str = "quantity,n,mean,sd,min,p05,p50,p95,max\n";
 
-fn summary_json(s: &Summary) -> Value {
-    json!({
-        "n": s.n, "mean": jn(s.mean), "sd": jn(s.sd), "min": jn(s.min), "p05": jn(s.p05),
-        "p50": jn(s.p50), "p95": jn(s.p95), "max": jn(s.max),
-    })
-}
-
-fn render_stats(format: Format, mut header: Value, st: &Statistics) -> Result<String, CliError> {
-    let k95 = ellipse_scale(0.95);
-    let l = &st.landing;
+/// The study's summary: JSON, CSV (one row per quantity) or a table with the landing
+/// ellipse.
+fn render_study(format: Format, r: &MonteCarloReport) -> Result<String, CliError> {
     match format {
-        Format::Json => {
-            let obj = header.as_object_mut().expect("json object");
-            obj.insert("version".into(), json!(env!("CARGO_PKG_VERSION")));
-            obj.insert("command".into(), json!("rocket monte-carlo"));
-            obj.insert("runs".into(), json!(st.runs));
-            obj.insert("failed".into(), json!(st.failed));
-            obj.insert("apogee_m".into(), summary_json(&st.apogee_m));
-            obj.insert("apogee_time_s".into(), summary_json(&st.apogee_time_s));
-            obj.insert("max_q_pa".into(), summary_json(&st.max_q_pa));
-            obj.insert("max_mach".into(), summary_json(&st.max_mach));
-            obj.insert("impact_range_m".into(), summary_json(&st.impact_range_m));
-            obj.insert(
-                "landing".into(),
-                json!({
-                    "mean_east_m": jn(l.mean_east_m),
-                    "mean_north_m": jn(l.mean_north_m),
-                    "covariance_m2": [[jn(l.covariance_m2[0][0]), jn(l.covariance_m2[0][1])],
-                                      [jn(l.covariance_m2[1][0]), jn(l.covariance_m2[1][1])]],
-                    "semi_major_1sigma_m": jn(l.semi_major_m),
-                    "semi_minor_1sigma_m": jn(l.semi_minor_m),
-                    "semi_major_95_m": jn(k95 * l.semi_major_m),
-                    "semi_minor_95_m": jn(k95 * l.semi_minor_m),
-                    "major_axis_azimuth_deg": jn(l.major_axis_azimuth_rad.to_degrees()),
-                }),
-            );
-            let mut s = serde_json::to_string_pretty(&header)
-                .map_err(|e| CliError::numerical(e.to_string()))?;
-            s.push('\n');
-            Ok(s)
-        }
+        Format::Json => json_text("rocket monte-carlo", r),
         Format::Csv => {
-            let mut s = String::from("quantity,n,mean,sd,min,p05,p50,p95,max\n");
-            for (name, q) in [
-                ("apogee_m", &st.apogee_m),
-                ("apogee_time_s", &st.apogee_time_s),
-                ("max_q_pa", &st.max_q_pa),
-                ("max_mach", &st.max_mach),
-                ("impact_range_m", &st.impact_range_m),
-            ] {
-                s.push_str(&format!(
-                    "{name},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?}\n",
+            let mut s = String::from(STUDY_CSV_HEADER);
+            for (name, q) in r.stats.iter().flat_map(|st| st.quantities()) {
+                let _ = writeln!(
+                    s,
+                    "{name},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
                     q.n, q.mean, q.sd, q.min, q.p05, q.p50, q.p95, q.max
-                ));
+                );
             }
             Ok(s)
         }
-        Format::Table => {
-            let mut t = Table::new(["quantity", "mean", "sd", "min", "p05", "p50", "p95", "max"])
-                .with_title(format!(
-                    "Monte Carlo: {} runs ({} failed)",
-                    st.runs, st.failed
-                ));
-            for (name, q) in [
-                ("apogee_m", &st.apogee_m),
-                ("apogee_time_s", &st.apogee_time_s),
-                ("max_q_pa", &st.max_q_pa),
-                ("max_mach", &st.max_mach),
-                ("impact_range_m", &st.impact_range_m),
-            ] {
-                t.push([
-                    name.to_string(),
-                    num(q.mean, 6),
-                    num(q.sd, 4),
-                    num(q.min, 6),
-                    num(q.p05, 6),
-                    num(q.p50, 6),
-                    num(q.p95, 6),
-                    num(q.max, 6),
-                ]);
-            }
-            let mut s = t.render();
-            s.push_str(&format!(
-                "\nLanding ellipse (ENU from the rail): centre east {} m, north {} m; \
-                 1σ semi-axes {} m × {} m (95 %: {} m × {} m), major axis azimuth {}°\n",
-                num(l.mean_east_m, 6),
-                num(l.mean_north_m, 6),
-                num(l.semi_major_m, 5),
-                num(l.semi_minor_m, 5),
-                num(k95 * l.semi_major_m, 5),
-                num(k95 * l.semi_minor_m, 5),
-                num(l.major_axis_azimuth_rad.to_degrees(), 4),
-            ));
-            Ok(s)
-        }
+        Format::Table => Ok(study_table(r)),
     }
 }
 
-/// Read runs.csv files: the records sorted by run index with the fields as read (so that
-/// `merge -o` writes the same bytes back), after the coverage check (overlapping shards
-/// refused; missing runs warned about).
+fn study_table(r: &MonteCarloReport) -> String {
+    let Some(st) = &r.stats else {
+        return format!(
+            "Monte Carlo: shard {} of {} runs holds no run\n",
+            r.source.shard.as_deref().unwrap_or("?"),
+            r.source.runs_total
+        );
+    };
+    let mut t =
+        Table::new(["quantity", "mean", "sd", "min", "p05", "p50", "p95", "max"]).with_title(
+            format!("Monte Carlo: {} runs ({} failed)", r.runs, r.failed),
+        );
+    for (name, q) in st.quantities() {
+        t.push([
+            name.to_string(),
+            num(q.mean, 6),
+            num(q.sd, 4),
+            num(q.min, 6),
+            num(q.p05, 6),
+            num(q.p50, 6),
+            num(q.p95, 6),
+            num(q.max, 6),
+        ]);
+    }
+    let l = &st.landing;
+    let mut s = t.render();
+    let _ = writeln!(
+        s,
+        "\nLanding ellipse{} (ENU from the rail): centre east {} m, north {} m; \
+         1σ semi-axes {} m × {} m (95 %: {} m × {} m), major axis azimuth {}°",
+        match &r.source.recovery {
+            Some(names) => format!(" under the parachutes ({})", names.join(", ")),
+            None => String::new(),
+        },
+        num(l.mean_east_m, 6),
+        num(l.mean_north_m, 6),
+        num(l.semi_major_1sigma_m, 5),
+        num(l.semi_minor_1sigma_m, 5),
+        num(l.semi_major_95_m, 5),
+        num(l.semi_minor_95_m, 5),
+        num(l.major_axis_azimuth_deg, 4),
+    );
+    s
+}
+
 pub fn read_runs(files: &[PathBuf]) -> Result<Vec<(RunRecord, Vec<String>)>, CliError> {
     let mut records = Vec::new();
     let mut per_file = Vec::with_capacity(files.len());
@@ -957,21 +968,31 @@ fn merge(m: MergeArgs) -> Result<Outcome, CliError> {
         return Err(CliError::input_msg("the files hold no runs"));
     }
     if let Some(out) = &m.output {
-        let fields: Vec<Vec<String>> = rows.iter().map(|(_, f)| f.clone()).collect();
-        write_rows(out, &fields)?;
+        // The fields as read: `merge -o` of the shards writes the whole study's bytes.
+        let mut f = RunsFile::create(out)?;
+        for (_, fields) in &rows {
+            f.write(fields)?;
+        }
+        f.commit()?;
     }
     let records: Vec<RunRecord> = rows.into_iter().map(|(r, _)| r).collect();
     let study = Study::from_records(&records);
     let stats = study_statistics(&study)
         .ok_or_else(|| CliError::infeasible("every run in the files failed"))?;
     let seed = records[0].seed;
-    let header = json!({
-        "seed": seed,
-        "files": m.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
-        "run_first": records.first().map(|r| r.run),
-        "run_last": records.last().map(|r| r.run),
-        "runs_total": records[0].runs_total,
-    });
+    let source = StudySource {
+        vehicle: None,
+        seed,
+        runs_total: records[0].runs_total,
+        shard: None,
+        files: Some(m.files.iter().map(|f| f.display().to_string()).collect()),
+        run_first: records.first().map(|r| r.run),
+        run_last: records.last().map(|r| r.run),
+        settings: None,
+        launch_nominal: None,
+        recovery: None,
+        mode: None,
+    };
     if let Some(file) = &m.plot.plot {
         let title = format!(
             "Monte Carlo, {} runs merged from {} file{}, seed {seed}",
@@ -979,9 +1000,12 @@ fn merge(m: MergeArgs) -> Result<Outcome, CliError> {
             m.files.len(),
             if m.files.len() == 1 { "" } else { "s" }
         );
-        write_plot(&study_figure(&title, &study, &stats, None)?, file)?;
+        save_plot(&study_figure(&title, &study, &stats, None)?, file)?;
     }
-    print(&render_stats(m.format, header, &stats)?)?;
+    print(&render_study(
+        m.format,
+        &MonteCarloReport::new(source, &stats),
+    )?)?;
     Ok(Outcome::Success)
 }
 
@@ -993,13 +1017,11 @@ fn merge(m: MergeArgs) -> Result<Outcome, CliError> {
 /// axis of ~400 px cannot show more; the CSV of -o keeps every sample).
 const MAX_TRACK_POINTS: usize = 100_000;
 
-/// The trajectory samples kept for `--plot`: t, downrange, altitude, speed.
+/// The trajectory samples kept for `--plot`: t, downrange, altitude, speed, descent rate
+/// (positive down) and static margin (NaN where the flight has none).
 #[derive(Default)]
 struct Track {
-    t_s: Vec<f64>,
-    downrange_m: Vec<f64>,
-    altitude_m: Vec<f64>,
-    speed_m_s: Vec<f64>,
+    cols: [Vec<f64>; 6],
     stride: usize,
     seen: usize,
     /// The latest sample skipped by the decimation (so the impact is always drawn).
@@ -1007,6 +1029,17 @@ struct Track {
 }
 
 impl Track {
+    fn values(p: &TrajectoryPoint) -> [f64; 6] {
+        [
+            p.t_s,
+            p.downrange_m,
+            p.altitude_m,
+            p.speed_m_s,
+            -p.vertical_speed_m_s,
+            p.static_margin_cal.unwrap_or(f64::NAN),
+        ]
+    }
+
     fn push(&mut self, p: &TrajectoryPoint) {
         self.stride = self.stride.max(1);
         let keep = self.seen % self.stride == 0;
@@ -1016,17 +1049,11 @@ impl Track {
             return;
         }
         self.pending = None;
-        self.t_s.push(p.t_s);
-        self.downrange_m.push(p.downrange_m);
-        self.altitude_m.push(p.altitude_m);
-        self.speed_m_s.push(p.speed_m_s);
-        if self.t_s.len() >= MAX_TRACK_POINTS {
-            for v in [
-                &mut self.t_s,
-                &mut self.downrange_m,
-                &mut self.altitude_m,
-                &mut self.speed_m_s,
-            ] {
+        for (c, v) in self.cols.iter_mut().zip(Track::values(p)) {
+            c.push(v);
+        }
+        if self.cols[0].len() >= MAX_TRACK_POINTS {
+            for v in self.cols.iter_mut() {
                 let mut k = 0;
                 v.retain(|_| {
                     k += 1;
@@ -1037,19 +1064,12 @@ impl Track {
         }
     }
 
-    /// The kept samples, with the last one the decimation skipped.
-    fn columns(&self) -> [Vec<f64>; 4] {
-        let mut c = [
-            self.t_s.clone(),
-            self.downrange_m.clone(),
-            self.altitude_m.clone(),
-            self.speed_m_s.clone(),
-        ];
+    /// The kept samples, with the last one the decimation skipped: t, downrange, altitude,
+    /// speed, descent rate, margin.
+    fn columns(&self) -> [Vec<f64>; 6] {
+        let mut c = self.cols.clone();
         if let Some(p) = &self.pending {
-            for (v, x) in c
-                .iter_mut()
-                .zip([p.t_s, p.downrange_m, p.altitude_m, p.speed_m_s])
-            {
+            for (v, x) in c.iter_mut().zip(Track::values(p)) {
                 v.push(x);
             }
         }
@@ -1176,29 +1196,40 @@ fn time_axis(t: &[f64]) -> (f64, f64) {
     )
 }
 
-/// One flight: altitude and speed against time with the events as dashed lines and
-/// markers, and the trajectory (horizontal distance, altitude) at equal aspect, side by
-/// side. The events' legend is beside the speed panel; the altitude panel labels the lines
-/// that have room.
-fn flight_figure(name: &str, tr: &Track, f: &Flight) -> Figure {
-    const W: f64 = FLIGHT_W;
-    let [t, x, h, v] = tr.columns();
-    let max_len = h.iter().chain(&x).fold(0.0f64, |m, &a| m.max(a.abs()));
-    let (k, unit) = length_unit(max_len);
-    // The impact is located to ~1e-12 m below the ground: drawn as 0, so the axis does
-    // not open a whole tick below zero for it.
-    let h: Vec<f64> = h
-        .iter()
-        .map(|&a| if a < 0.0 && a > -1e-6 { 0.0 } else { a * k })
-        .collect();
-    let x: Vec<f64> = x.iter().map(|a| a * k).collect();
-    let marks = marked_events(f);
-    // The time axis runs 0 … a round number just above the end; its plot width is at
-    // least a third of the figure less the margins (y tick labels of up to 6 characters).
-    let (t_axis, px_per_s) = time_axis(&t);
-    // Markers at one time (within 3 px) are drawn as concentric rings, the first largest,
-    // so none hides another.
-    let radius: Vec<f64> = (0..marks.len())
+/// A panel against the flight's time axis: the curve, the events as dashed lines (labelled
+/// where `labels` says) and as markers at `y_of(mark)` (radius per mark).
+fn time_panel(
+    axis: (f64, &[f64]),
+    y_label: &str,
+    y: &[f64],
+    marks: &[Mark],
+    y_of: &dyn Fn(&Mark) -> f64,
+    labels: &[String],
+    radius: &[f64],
+) -> Panel {
+    let (t_axis, t) = axis;
+    let mut p = Panel::new()
+        .x_label("t (s)")
+        .y_label(y_label)
+        .x_range(0.0, t_axis)
+        .series(Series::line("", t, y).color("#0072B2"));
+    for (m, l) in marks.iter().zip(labels) {
+        p = p.vline(m.t_s, l);
+    }
+    for (m, r) in marks.iter().zip(radius) {
+        p = p.series(
+            Series::scatter(&m.label, &[m.t_s], &[y_of(m)])
+                .color(m.color)
+                .radius(*r),
+        );
+    }
+    p
+}
+
+/// Radii of the markers: markers at one time (within 3 px) are drawn as concentric rings,
+/// the first largest, so none hides another.
+fn ring_radii(marks: &[Mark], px_per_s: f64) -> Vec<f64> {
+    (0..marks.len())
         .map(|i| {
             let later = marks[i + 1..]
                 .iter()
@@ -1206,35 +1237,26 @@ fn flight_figure(name: &str, tr: &Track, f: &Flight) -> Figure {
                 .count();
             4.5 + 2.0 * later as f64
         })
-        .collect();
-    let times: Vec<(f64, String)> = marks.iter().map(|m| (m.t_s, m.label.clone())).collect();
-    let labels = place_event_labels(&times, px_per_s, t_axis);
-    let time_panel = |y_label: &str, y: &[f64], y_of: &dyn Fn(&Mark) -> f64, labels: &[String]| {
-        let mut p = Panel::new()
-            .x_label("t (s)")
-            .y_label(y_label)
-            .x_range(0.0, t_axis)
-            .series(Series::line("", &t, y).color("#0072B2"));
-        for (m, l) in marks.iter().zip(labels) {
-            p = p.vline(m.t_s, l);
-        }
-        for (m, r) in marks.iter().zip(&radius) {
-            p = p.series(
-                Series::scatter(&m.label, &[m.t_s], &[y_of(m)])
-                    .color(m.color)
-                    .radius(*r),
-            );
-        }
-        p
-    };
-    let none = vec![String::new(); marks.len()];
+        .collect()
+}
+
+/// The trajectory (horizontal distance, altitude) at equal aspect with the markers, lengths
+/// scaled by `k` to `unit`.
+fn trajectory_panel(
+    x: &[f64],
+    h: &[f64],
+    marks: &[Mark],
+    radius: &[f64],
+    k: f64,
+    unit: &str,
+) -> Panel {
     let mut traj = Panel::new()
         .x_label(&format!("horizontal distance from the rail ({unit})"))
         .y_label(&format!("altitude above the site ({unit})"))
         .equal_aspect()
-        .series(Series::line("", &x, &h).color("#0072B2"))
+        .series(Series::line("", x, h).color("#0072B2"))
         .legend(Legend::None);
-    for (m, r) in marks.iter().zip(&radius) {
+    for (m, r) in marks.iter().zip(radius) {
         traj = traj.series(
             Series::scatter(
                 &m.label,
@@ -1245,20 +1267,154 @@ fn flight_figure(name: &str, tr: &Track, f: &Flight) -> Figure {
             .radius(*r),
         );
     }
-    Figure::new(&format!("{name}: flight"))
-        .size(W, 480.0)
-        .columns(3)
-        .push(
-            time_panel(
-                &format!("altitude above the site ({unit})"),
-                &h,
-                &|m| (m.altitude_m * k).max(0.0),
-                &labels,
-            )
-            .legend(Legend::None),
+    traj
+}
+
+/// Colours of the recovery devices' markers.
+const DEVICE_COLORS: [&str; 4] = ["#D55E00", "#009E73", "#56B4E9", "#CC79A7"];
+
+/// The descent from the apogee: descent rate (positive down) against time, a dashed line
+/// and a marker at each deployment. None without a deployment.
+fn descent_panel(r: &RocketReport, t: &[f64], descent: &[f64]) -> Option<Panel> {
+    let t0 = r.apogee_time_s?;
+    let deployed: Vec<_> = r.parachutes.iter().filter(|p| p.deployed).collect();
+    if deployed.is_empty() {
+        return None;
+    }
+    let (tt, dd): (Vec<f64>, Vec<f64>) = t
+        .iter()
+        .zip(descent)
+        .filter(|(ti, d)| **ti >= t0 && d.is_finite())
+        .map(|(a, b)| (*a, *b))
+        .unzip();
+    let t_end = tt.last().copied().unwrap_or(t0 + 1.0);
+    let mut p = Panel::new()
+        .x_label("t (s)")
+        .y_label("descent rate (m/s, down)")
+        .x_range(t0, t0 + nice_ceil((t_end - t0).max(1e-6)))
+        .series(Series::line("", &tt, &dd).color("#0072B2"));
+    for (i, d) in deployed.iter().enumerate() {
+        let Some(td) = d.deployment_time_s else {
+            continue;
+        };
+        let at = tt
+            .partition_point(|&x| x < td)
+            .min(tt.len().saturating_sub(1));
+        let Some(&y) = dd.get(at) else {
+            continue;
+        };
+        p = p.vline(td, "").series(
+            Series::scatter(&format!("deploy {}", d.name), &[td], &[y])
+                .color(DEVICE_COLORS[i % DEVICE_COLORS.len()])
+                .radius(4.5),
+        );
+    }
+    Some(p.legend(Legend::Right))
+}
+
+/// The static margin (calibres) against time over the ascent, with the events before the
+/// first deployment and the required margin of `--require-stability`. None without a
+/// geometry.
+fn margin_panel(
+    r: &RocketReport,
+    axis: (f64, &[f64]),
+    margin: &[f64],
+    marks: &[Mark],
+    required_cal: Option<f64>,
+) -> Option<Panel> {
+    let s = r.stability.as_ref()?;
+    let (tt, mm): (Vec<f64>, Vec<f64>) = axis
+        .1
+        .iter()
+        .zip(margin)
+        .filter(|(_, m)| m.is_finite())
+        .map(|(a, b)| (*a, *b))
+        .unzip();
+    let t_end = tt.last().copied()?;
+    let mut p = Panel::new()
+        .x_label("t (s)")
+        .y_label("static margin (cal)")
+        .x_range(0.0, nice_ceil(t_end.max(1e-6)))
+        .series(Series::line("", &tt, &mm).color("#0072B2"));
+    for m in marks.iter().filter(|m| m.t_s <= t_end) {
+        p = p.vline(m.t_s, "");
+    }
+    p = p.series(
+        Series::scatter(
+            &format!("minimum {} cal", fx(s.minimum.margin_cal, 2)),
+            &[s.minimum.t_s],
+            &[s.minimum.margin_cal],
         )
-        .push(time_panel("inertial speed (m/s)", &v, &|m| m.speed_m_s, &none).legend(Legend::Right))
-        .push(traj)
+        .color("#D55E00")
+        .radius(4.5),
+    );
+    if let Some(req) = required_cal {
+        p = p.hline(req, &format!("required {req} cal"));
+    }
+    Some(p.legend(Legend::Right))
+}
+
+/// One flight: altitude and speed against time with the events as dashed lines and
+/// markers, and the trajectory (horizontal distance, altitude) at equal aspect, side by
+/// side; below them the descent under the parachutes and the static margin over the
+/// ascent when the flight has them. The events' legend is beside the speed panel; the
+/// altitude panel labels the lines that have room.
+fn flight_figure(r: &RocketReport, tr: &Track, f: &Flight, required_cal: Option<f64>) -> Figure {
+    let [t, x, h, v, descent, margin] = tr.columns();
+    let max_len = h.iter().chain(&x).fold(0.0f64, |m, &a| m.max(a.abs()));
+    let (k, unit) = length_unit(max_len);
+    // The impact is located to ~1e-12 m below the ground: drawn as 0, so the axis does
+    // not open a whole tick below zero for it.
+    let h: Vec<f64> = h
+        .iter()
+        .map(|&a| if a < 0.0 && a > -1e-6 { 0.0 } else { a * k })
+        .collect();
+    let x: Vec<f64> = x.iter().map(|a| a * k).collect();
+    let marks = marked_events(f);
+    let (t_axis, px_per_s) = time_axis(&t);
+    let radius = ring_radii(&marks, px_per_s);
+    let times: Vec<(f64, String)> = marks.iter().map(|m| (m.t_s, m.label.clone())).collect();
+    let labels = place_event_labels(&times, px_per_s, t_axis);
+    let none = vec![String::new(); marks.len()];
+    let axis = (t_axis, &t[..]);
+    let altitude = time_panel(
+        axis,
+        &format!("altitude above the site ({unit})"),
+        &h,
+        &marks,
+        &|m| (m.altitude_m * k).max(0.0),
+        &labels,
+        &radius,
+    );
+    let speed = time_panel(
+        axis,
+        "inertial speed (m/s)",
+        &v,
+        &marks,
+        &|m| m.speed_m_s,
+        &none,
+        &radius,
+    );
+    let mut fig = Figure::new(&format!("{}: flight", r.vehicle))
+        .columns(3)
+        .push(altitude.legend(Legend::None))
+        .push(speed.legend(Legend::Right))
+        .push(trajectory_panel(&x, &h, &marks, &radius, k, unit));
+    let mut rows = 1.0;
+    let extra: Vec<Panel> = [
+        descent_panel(r, &t, &descent),
+        margin_panel(r, axis, &margin, &marks, required_cal),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    if !extra.is_empty() {
+        rows = 2.0;
+    }
+    for p in extra {
+        fig = fig.push(p);
+    }
+    fig.size(FLIGHT_W, 480.0 * rows)
 }
 
 /// A histogram as a staircase outline: bin width w from {1, 2, 5}·10ⁿ, at least

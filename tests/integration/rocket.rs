@@ -186,12 +186,29 @@ fn trajectory_csv_is_streamed_with_the_contract_columns() {
         .success();
     let text = std::fs::read_to_string(&out).unwrap();
     let mut lines = text.lines();
-    assert_eq!(
-        lines.next().unwrap(),
-        "t_s,downrange_m,alt_m,v_m_s,mach,q_pa,mass_kg,thrust_n,drag_n,gamma_deg"
+    // The point-mass columns first (unchanged), then east/north, attitude, α, margin, drag
+    // area and the event; a point mass leaves the attitude and α empty.
+    let header = lines.next().unwrap();
+    assert!(
+        header.starts_with(
+            "t_s,downrange_m,alt_m,v_m_s,mach,q_pa,mass_kg,thrust_n,drag_n,gamma_deg,"
+        ),
+        "{header}"
     );
+    assert!(
+        header.ends_with(",alpha_deg,static_margin_cal,drag_area_m2,event"),
+        "{header}"
+    );
+    let width = header.split(',').count();
+    assert!(lines.clone().all(|l| l.split(',').count() == width));
+    assert!(!text.contains("NaN"));
     let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect())
+        .map(|l| {
+            l.split(',')
+                .take(10)
+                .map(|x| x.parse::<f64>().unwrap())
+                .collect()
+        })
         .collect();
     assert!(rows.len() > 400, "{} rows", rows.len());
     assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]));
@@ -223,6 +240,8 @@ fn mc_stats(v: &Value) -> Value {
         "launch_nominal",
         "vehicle",
         "command",
+        "mode",
+        "recovery",
     ] {
         o.remove(k);
     }

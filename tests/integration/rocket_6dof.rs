@@ -456,3 +456,301 @@ fn monte_carlo_empty_shards_missing_and_overlapping_shards_and_exact_merges() {
         flat(&o.stderr)
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// The typed report (issue 13, output): every quantity the flight computes, finite, with
+// units in the keys; the time history; the plot panels; the Monte Carlo percentiles.
+
+/// `v[path]` as a finite number (panics naming the path otherwise).
+fn finite(v: &Value, path: &[&str]) -> f64 {
+    let mut x = v;
+    for p in path {
+        x = &x[*p];
+    }
+    let n = x
+        .as_f64()
+        .unwrap_or_else(|| panic!("{path:?} is not a number: {x}"));
+    assert!(n.is_finite(), "{path:?} = {n}");
+    n
+}
+
+#[test]
+fn the_json_report_holds_recovery_landing_stability_and_mode() {
+    let v = json(&calisto(), &[]);
+    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["command"], "rocket");
+    assert_eq!(v["mode"], "6dof");
+    assert_eq!(json(&calisto(), &["--three-dof"])["mode"], "3dof");
+    // Recovery: the drogue fires at the apogee, the main descending through 800 m; each
+    // deploys 1.5 s (its lag) later; under each the descent rate is the equilibrium one
+    // within 1 % (the main has 140 s to settle; the drogue is still decelerating into the
+    // denser air when the main opens, so only the sign and size are checked for it).
+    let apogee_t = finite(&v, &["apogee_time_s"]);
+    let chutes = v["parachutes"].as_array().unwrap();
+    assert_eq!(chutes.len(), 2);
+    let (drogue, main) = (&chutes[0], &chutes[1]);
+    assert_eq!(drogue["name"], "drogue");
+    assert_eq!(drogue["deployed"], true);
+    assert!((finite(drogue, &["trigger_time_s"]) - apogee_t).abs() < 1e-9);
+    assert!((finite(main, &["trigger_altitude_m"]) - 800.0).abs() < 1e-6);
+    for c in chutes {
+        let lag = finite(c, &["deployment_time_s"]) - finite(c, &["trigger_time_s"]);
+        assert!((lag - 1.5).abs() < 1e-9, "{lag}");
+        assert!(finite(c, &["deployment_altitude_m"]) > 0.0);
+        assert!(finite(c, &["descent_rate_m_s"]) > 0.0);
+        assert!(c["never_deployed"].is_null());
+    }
+    let (rate, terminal) = (
+        finite(main, &["descent_rate_m_s"]),
+        finite(main, &["terminal_speed_m_s"]),
+    );
+    assert!(
+        (rate - terminal).abs() < 0.01 * terminal,
+        "{rate} vs {terminal}"
+    );
+    // Landing under the main, at its rate, on the ground east/north of the rail; the drift
+    // is measured from the apogee's ground point.
+    let l = &v["landing"];
+    assert_eq!(l["under_parachute"], "main");
+    assert!((finite(l, &["speed_m_s"]) - rate).abs() < 1e-3 * rate);
+    assert!(finite(l, &["vertical_speed_m_s"]) < 0.0);
+    assert!((finite(l, &["time_s"]) - finite(&v, &["impact_time_s"])).abs() < 1e-9);
+    let (e, n) = (finite(l, &["east_m"]), finite(l, &["north_m"]));
+    assert!((finite(l, &["range_m"]) - e.hypot(n)).abs() < 1e-6);
+    assert!(finite(l, &["drift_m"]) >= 0.0);
+    // Stability: the margin at lift-off, rail exit and burnout, and its minimum, which is
+    // no larger than any of them; Barrowman's build-up at Mach 0 with its components.
+    let s = &v["stability"];
+    let m = |k: &str| finite(s, &[k, "margin_cal"]);
+    for k in ["lift_off", "rail_exit", "burnout"] {
+        assert!(m("minimum") <= m(k) + 1e-9, "{k}");
+        assert!(finite(s, &[k, "t_s"]) >= 0.0 && finite(s, &[k, "cp_m"]) > 0.0);
+    }
+    assert!((2.0..2.4).contains(&m("lift_off")), "{}", m("lift_off"));
+    assert!(finite(s, &["cn_alpha_per_rad"]) > 2.0);
+    assert!(s["components"].as_array().unwrap().len() >= 3);
+    let a = finite(&v, &["max_angle_of_attack", "alpha_deg"]);
+    assert!(a > 0.0 && a < 90.0, "{a}");
+    // The point mass has no angle of attack to report.
+    assert!(json(&calisto(), &["--three-dof"])["max_angle_of_attack"].is_null());
+}
+
+#[test]
+fn the_table_says_which_mode_ran_and_lists_recovery_landing_and_stability() {
+    let (code, out, err) = run(&calisto(), &[]);
+    assert_eq!(code, 0, "{err}");
+    for needle in [
+        "Calisto: rigid body (6-DOF)",
+        "Recovery",
+        "drogue",
+        "deploy main",
+        "Landing at t = ",
+        "under main",
+        "drift from the apogee",
+        "Static stability",
+        "rail exit",
+        "minimum",
+        "Maximum angle of attack",
+    ] {
+        assert!(out.contains(needle), "`{needle}` not in\n{out}");
+    }
+    let (_, out, _) = run(&calisto(), &["--three-dof"]);
+    assert!(out.contains("Calisto: point mass (3-DOF)"), "{out}");
+    // A trigger above the apogee: the summary itself says so (and stderr warns).
+    let (_d, file) = calisto_variant(|t| t.replace("trigger = \"800 m\"", "trigger = \"5000 m\""));
+    let (code, out, err) = run(&file, &[]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("main never deployed: its trigger altitude 5000 m is above the apogee"),
+        "{out}"
+    );
+    assert!(out.contains("under drogue"), "{out}");
+    assert!(err.contains("never deployed"), "{err}");
+    let v = json(&file, &[]);
+    assert_eq!(v["parachutes"][1]["deployed"], false);
+    assert!(v["parachutes"][1]["deployment_time_s"].is_null());
+}
+
+#[test]
+fn the_time_history_has_attitude_alpha_margin_mach_and_events_with_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("history.csv");
+    let (code, _, err) = run(&calisto(), &["--dt", "0.5 s", "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    // Written through a temporary file: nothing else is left in the folder.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(!text.contains("NaN") && !text.contains("inf"));
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    for c in [
+        "t_s",
+        "alt_m",
+        "mach",
+        "roll_deg",
+        "pitch_deg",
+        "yaw_deg",
+        "quat_0",
+        "p_deg_s",
+        "q_deg_s",
+        "r_deg_s",
+        "alpha_deg",
+        "static_margin_cal",
+        "drag_area_m2",
+        "east_m",
+        "north_m",
+        "event",
+    ] {
+        assert!(header.iter().any(|h| h == c), "{c} not in {header:?}");
+    }
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+    let num = |row: &csv::StringRecord, name: &str| -> Option<f64> {
+        let f = &row[col(name)];
+        (!f.is_empty()).then(|| f.parse::<f64>().unwrap())
+    };
+    // On the rail: the margin, no α yet; in free flight α and a unit quaternion; under
+    // the canopies no attitude, the drag area of the device.
+    assert!(num(&rows[0], "static_margin_cal").unwrap() > 2.0);
+    assert!(num(&rows[0], "alpha_deg").is_none());
+    let free = rows.iter().find(|x| num(x, "t_s").unwrap() > 2.0).unwrap();
+    assert!(num(free, "alpha_deg").is_some() && num(free, "mach").unwrap() > 0.3);
+    let q: f64 = (0..4)
+        .map(|i| num(free, &format!("quat_{i}")).unwrap().powi(2))
+        .sum();
+    assert!((q - 1.0).abs() < 1e-9, "{q}");
+    let last = rows.last().unwrap();
+    assert!(num(last, "pitch_deg").is_none());
+    assert!((num(last, "drag_area_m2").unwrap() - 10.0).abs() < 1e-9);
+    let events: Vec<&str> = rows
+        .iter()
+        .map(|x| &x[col("event")])
+        .filter(|e| !e.is_empty())
+        .collect();
+    for e in [
+        "rail_exit",
+        "burnout_stage_1",
+        "apogee",
+        "deployment_1",
+        "deployment_2",
+        "impact",
+    ] {
+        assert!(events.contains(&e), "{e} not in {events:?}");
+    }
+}
+
+#[test]
+fn the_plot_adds_descent_and_margin_panels() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("calisto.svg");
+    let (code, _, err) = run(
+        &calisto(),
+        &[
+            "--plot",
+            svg.to_str().unwrap(),
+            "--require-stability",
+            "1.5",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = crate::svg::parse(&text);
+    assert_eq!(
+        crate::svg::frames(&doc).len(),
+        5,
+        "altitude, speed, trajectory, descent, margin"
+    );
+    let labels = crate::svg::texts(&doc, "axis-label");
+    assert!(
+        labels.iter().any(|l| l == "descent rate (m/s, down)"),
+        "{labels:?}"
+    );
+    assert!(
+        labels.iter().any(|l| l == "static margin (cal)"),
+        "{labels:?}"
+    );
+    assert!(text.contains("deploy drogue") && text.contains("deploy main"));
+    assert!(text.contains("required 1.5 cal"));
+}
+
+#[test]
+fn require_stability_fails_end_to_end_after_writing_the_outputs() {
+    // Exit 1 with the line saying when; the summary and the time history are still
+    // written (the analysis ran; the answer is "no").
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("h.csv");
+    let (code, stdout, err) = run(
+        &calisto(),
+        &[
+            "--require-stability",
+            "3",
+            "--dt",
+            "1 s",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(stdout.contains("Static stability"));
+    assert!(out.exists());
+    assert!(
+        err.contains("below the required 3 cal") && err.contains("t = "),
+        "{err}"
+    );
+    // The same through the JSON: the minimum the message names.
+    let v = json(&calisto(), &[]);
+    let min = finite(&v, &["stability", "minimum", "margin_cal"]);
+    assert!(
+        err.contains(&format!("falls to {min:.3} cal")),
+        "{min} {err}"
+    );
+}
+
+#[test]
+fn the_monte_carlo_summary_has_the_landing_ellipse_under_parachutes_and_margin_percentiles() {
+    let disp = "\n[dispersion]\nthrust_scale = { distribution = \"normal\", mean = 1.0, sd = 0.03 }\n\
+                wind_speed = { distribution = \"uniform\", min = \"0 m/s\", max = \"5 m/s\" }\n\
+                wind_direction = { distribution = \"uniform\", min = \"0 deg\", max = \"360 deg\" }\n";
+    let (_d, file) = calisto_variant(|t| format!("{t}{disp}"));
+    let v = json(&file, &["--monte-carlo", "12", "--seed", "7"]);
+    assert_eq!(v["command"], "rocket monte-carlo");
+    assert_eq!(v["mode"], "6dof");
+    assert_eq!(v["recovery"], serde_json::json!(["drogue", "main"]));
+    assert_eq!(v["runs"], 12);
+    for q in [
+        "apogee_m",
+        "min_static_margin_cal",
+        "max_aoa_deg",
+        "impact_speed_m_s",
+    ] {
+        let (p05, p50, p95) = (
+            finite(&v, &[q, "p05"]),
+            finite(&v, &[q, "p50"]),
+            finite(&v, &[q, "p95"]),
+        );
+        assert!(p05 <= p50 && p50 <= p95, "{q}");
+        assert_eq!(v[q]["n"], 12, "{q}");
+    }
+    // Landing under the main: the speeds are the main's ~5.5 m/s, not a ballistic impact.
+    assert!(finite(&v, &["impact_speed_m_s", "max"]) < 6.0);
+    assert!(finite(&v, &["landing", "semi_major_95_m"]) > 0.0);
+    let (code, out, err) = run(&file, &["--monte-carlo", "12", "--seed", "7"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("min_static_margin_cal") && out.contains("max_aoa_deg"),
+        "{out}"
+    );
+    assert!(
+        out.contains("Landing ellipse under the parachutes (drogue, main)"),
+        "{out}"
+    );
+    let (_, csv, _) = run(
+        &file,
+        &["--monte-carlo", "12", "--seed", "7", "--format", "csv"],
+    );
+    assert!(
+        csv.lines()
+            .any(|l| l.starts_with("min_static_margin_cal,12,")),
+        "{csv}"
+    );
+}

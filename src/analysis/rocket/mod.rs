@@ -16,6 +16,7 @@ pub use drag::{CdLaw, DragError};
 pub use motor::{tsiolkovsky_delta_v_m_s, Motor, MotorError, ThrustLaw};
 pub mod flight;
 pub mod montecarlo;
+pub mod report;
 
 pub use flight::{
     fly, AirModel, Flight, FlightError, FlightEvent, FlightMode, Gravity, RocketModel, RunParams,

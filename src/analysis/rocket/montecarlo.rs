@@ -325,7 +325,7 @@ impl Study {
 }
 
 /// Mean, standard deviation and order statistics of one quantity.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Summary {
     pub n: usize,
     pub mean: f64,
@@ -336,6 +336,22 @@ pub struct Summary {
     pub p50: f64,
     pub p95: f64,
     pub max: f64,
+}
+
+impl Summary {
+    /// The summary of the quantity times k > 0 (a change of unit).
+    pub fn scaled(&self, k: f64) -> Summary {
+        Summary {
+            n: self.n,
+            mean: self.mean * k,
+            sd: self.sd * k,
+            min: self.min * k,
+            p05: self.p05 * k,
+            p50: self.p50 * k,
+            p95: self.p95 * k,
+            max: self.max * k,
+        }
+    }
 }
 
 /// Percentile p ∈ [0, 1] of sorted data, linear between order statistics (Hyndman & Fan
