@@ -33,6 +33,17 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         Vehicle::Aircraft(a) => aircraft_json(a),
         Vehicle::Rocket(r) => rocket_json(r),
     };
+    // A rocket with a geometry: CP, CNα, CG and the static margin at lift-off, rail exit and
+    // burnout (the analysis' typed result; rendered by `cli::rocket`).
+    let stability = match &vehicle {
+        Vehicle::Rocket(r) => {
+            crate::analysis::rocket::report::check_stability(r).unwrap_or_else(|e| {
+                eprintln!("warning: stability: {e}");
+                None
+            })
+        }
+        Vehicle::Aircraft(_) => None,
+    };
     let warnings = match &vehicle {
         Vehicle::Aircraft(a) => &a.warnings,
         Vehicle::Rocket(r) => &r.warnings,
@@ -40,6 +51,9 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     let out = match args.format {
         Format::Json => {
             let mut j = report;
+            if let Some(s) = &stability {
+                j["stability"] = serde_json::to_value(s).unwrap_or(Json::Null);
+            }
             j["warnings"] = Json::Array(
                 warnings
                     .iter()
@@ -54,7 +68,14 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             }
             match &vehicle {
                 Vehicle::Aircraft(a) => aircraft_table(a, &report),
-                Vehicle::Rocket(r) => rocket_table(r, &report),
+                Vehicle::Rocket(r) => {
+                    let mut t = rocket_table(r, &report);
+                    if let Some(s) = &stability {
+                        t.push('\n');
+                        t.push_str(&super::rocket::stability_table(s));
+                    }
+                    t
+                }
             }
         }
     };

@@ -15,7 +15,7 @@ use crate::analysis::rocket::montecarlo::{
 };
 use crate::analysis::rocket::report::{
     study_source, trajectory_event, trajectory_fields, MarginOut, MonteCarloReport, RocketReport,
-    StudySource, TRAJECTORY_COLUMNS,
+    StabilityOut, StudySource, TRAJECTORY_COLUMNS,
 };
 use crate::report::output::{to_json, write_atomic, AtomicFile};
 use crate::report::plot::{Ellipse as PlotEllipse, Figure, Legend, Panel, Series};
@@ -437,9 +437,9 @@ fn flight_table(r: &RocketReport) -> String {
         out.push('\n');
         out.push_str(&s);
     }
-    if r.stability.is_some() {
+    if let Some(s) = &r.stability {
         out.push('\n');
-        out.push_str(&stability_table(r));
+        out.push_str(&stability_table(s));
     }
     if let Some(a) = &r.max_angle_of_attack {
         let _ = writeln!(
@@ -579,10 +579,9 @@ fn landing_line(r: &RocketReport) -> Option<String> {
     ))
 }
 
-fn stability_table(r: &RocketReport) -> String {
-    let Some(s) = &r.stability else {
-        return String::new();
-    };
+/// The static stability: Barrowman at Mach 0, and the margin with its CG, CP and C_Nα at
+/// lift-off, rail exit, burnout and the minimum (also `flightmech check`'s table).
+pub(crate) fn stability_table(s: &StabilityOut) -> String {
     let mut t = Table::new([
         "point", "t_s", "alt_m", "mach", "cg_m", "cp_m", "cn_alpha_1_rad", "margin_cal",
     ])

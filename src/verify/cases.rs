@@ -1649,6 +1649,68 @@ mod tests {
         assert!(rel("vacuum.apogee", h + v * v / (2.0 * G0_M_S2)) < 1e-15);
     }
 
+    /// The measured Bella Lui flight against itself: RMS over its rows of
+    /// v(t) − (z(t + s + h) − z(t + s − h))/(2h), divided by the peak v, with z linear
+    /// between the fresh samples (the held repeats of the logger dropped) and only rows whose
+    /// window lies inside the data. h = 0.15 s: the logger refreshes every 0.06–0.21 s
+    /// (0.12 s for half the samples), so a shorter window differentiates the steps of the
+    /// held altitude, and a longer one smears the burn-out knee at 2.4 s.
+    fn bella_lui_self_consistency(data: &[(f64, f64, f64)], h: f64, s: f64) -> f64 {
+        let mut fresh: Vec<(f64, f64)> = vec![(data[0].0, data[0].1)];
+        let mut last = (data[0].1, data[0].2);
+        for p in &data[1..] {
+            if (p.1, p.2) != last {
+                fresh.push((p.0, p.1));
+                last = (p.1, p.2);
+            }
+        }
+        let z = |t: f64| {
+            let k = fresh.partition_point(|p| p.0 < t).clamp(1, fresh.len() - 1);
+            let (a, b) = (fresh[k - 1], fresh[k]);
+            a.1 + (t - a.0) / (b.0 - a.0) * (b.1 - a.1)
+        };
+        let (t0, t1) = (fresh[0].0, fresh[fresh.len() - 1].0);
+        let peak = data.iter().map(|p| p.2).fold(0.0, f64::max);
+        let (mut sum, mut n) = (0.0, 0usize);
+        for p in data {
+            let t = p.0 + s;
+            if t - h < t0 || t + h > t1 {
+                continue;
+            }
+            let d = (z(t + h) - z(t - h)) / (2.0 * h) - p.2;
+            sum += d * d;
+            n += 1;
+        }
+        (sum / n as f64).sqrt() / peak
+    }
+
+    /// The tolerance of `bella_lui.vertical_speed_rms` is the measured flight's own
+    /// inconsistency: its vertical speed and the slope of its own altitude disagree by
+    /// 3.98 % of the peak, and by up to 4.65 % when its approximate time stamps are allowed
+    /// to be off by ±0.1 s (the source labels them "time approx"); a model cannot be held
+    /// closer to one channel than the two channels agree. 5 % is that 4.65 % rounded up to
+    /// one significant figure. (Wider windows give less: 2.8 % at h = 0.3 s, 3.9 % with the
+    /// shift — the figure depends on h, which is why h is fixed by the logger's refresh
+    /// interval above and not chosen here.)
+    #[test]
+    fn bella_lui_vertical_speed_tolerance_is_the_datas_own_inconsistency() {
+        let refs = parse_references(REFERENCES_TOML, "x").unwrap();
+        let data = super::bella_lui_measured().unwrap();
+        let base = bella_lui_self_consistency(&data, 0.15, 0.0);
+        assert!((base - 0.0398).abs() < 5e-4, "{base}");
+        let worst = [-0.1, -0.05, 0.0, 0.05, 0.1]
+            .iter()
+            .map(|&s| bella_lui_self_consistency(&data, 0.15, s))
+            .fold(0.0, f64::max);
+        assert!((worst - 0.0465).abs() < 5e-4, "{worst}");
+        let tol = refs
+            .get("bella_lui.vertical_speed_rms")
+            .unwrap()
+            .tolerance
+            .bound();
+        assert!(tol >= worst && tol - worst < 0.005, "{tol} vs {worst}");
+    }
+
     /// The recovery references are the closed forms of their comment, evaluated for the
     /// two-parachute rocket.
     #[test]

@@ -464,6 +464,20 @@ fn stability(model: &RocketModel, f: &Flight) -> Option<StabilityOut> {
     })
 }
 
+/// What `flightmech check` reports of a rocket's stability: the build-up and the margins of
+/// [`StabilityOut`] from the nominal flight (default settings, its default mode; the rail-exit
+/// margin needs the flight's Mach number there). `Ok(None)`: the file gives no geometry;
+/// `Err`: the vehicle cannot be flown (the reason, for a warning).
+pub fn check_stability(r: &crate::model::Rocket) -> Result<Option<StabilityOut>, String> {
+    let model = RocketModel::new(r).map_err(|e| e.to_string())?;
+    if model.static_stability(model.nominal.dry_mass_kg).is_none() {
+        return Ok(None);
+    }
+    let f = super::flight::fly(&model, &model.nominal, &Settings::default(), None)
+        .map_err(|e| format!("the nominal flight failed: {e}"))?;
+    Ok(stability(&model, &f))
+}
+
 // ---------------------------------------------------------------------------------------
 // Monte Carlo
 
