@@ -731,8 +731,14 @@ fn the_monte_carlo_summary_has_the_landing_ellipse_under_parachutes_and_margin_p
         assert!(p05 <= p50 && p50 <= p95, "{q}");
         assert_eq!(v[q]["n"], 12, "{q}");
     }
-    // Landing under the main: the speeds are the main's ~5.5 m/s, not a ballistic impact.
-    assert!(finite(&v, &["impact_speed_m_s", "max"]) < 6.0);
+    // Landing under the main, drifting with the wind: the speed is the main's ≈ 5.5 m/s
+    // down with at most the 5 m/s wind across, √(5.6² + 5²) < 7.6 m/s — not a ballistic
+    // impact nor the drogue's ≈ 17 m/s.
+    let (lo, hi) = (
+        finite(&v, &["impact_speed_m_s", "min"]),
+        finite(&v, &["impact_speed_m_s", "max"]),
+    );
+    assert!(lo > 5.3 && hi < 5.6f64.hypot(5.0), "{lo} … {hi}");
     assert!(finite(&v, &["landing", "semi_major_95_m"]) > 0.0);
     let (code, out, err) = run(&file, &["--monte-carlo", "12", "--seed", "7"]);
     assert_eq!(code, 0, "{err}");
