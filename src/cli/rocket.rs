@@ -6,15 +6,15 @@
 use super::common::{Format, OutputArgs, PlotArgs};
 use super::{CliError, Outcome};
 use crate::analysis::rocket::flight::{
-    fly, AirModel, Flight, FlightError, FlightEvent, FlightMode, Gravity, RocketModel, Settings,
-    TrajectoryPoint,
+    fly, AirModel, Flight, FlightError, FlightEvent, FlightMode, Gravity, MarginPoint, RocketModel,
+    Settings, TrajectoryPoint,
 };
 use crate::analysis::rocket::montecarlo::{
     self, check_dispersion, ellipse_probability, parse_record, record_fields, run_study,
     shard_range, study_statistics, RunRecord, Statistics, Study, RUNS_CSV_HEADER, STUDY_CHUNK,
 };
 use crate::analysis::rocket::report::{
-    study_source, trajectory_event, trajectory_fields, MarginOut, MonteCarloReport, RocketReport,
+    study_source, trajectory_event, trajectory_fields, MonteCarloReport, RocketReport,
     StabilityOut, StudySource, TRAJECTORY_COLUMNS,
 };
 use crate::report::output::{to_json, write_atomic, AtomicFile};
@@ -370,11 +370,11 @@ fn save_plot(figure: &Figure, path: &Path) -> Result<(), CliError> {
 fn events_csv(r: &RocketReport) -> String {
     let mut s =
         String::from("event,t_s,alt_m,downrange_m,v_m_s,vertical_speed_m_s,mach,q_pa,mass_kg\n");
-    for e in &r.events {
+    for (key, e) in r.events.iter().map(|e| (&e.event, &e.state)) {
         let _ = writeln!(
             s,
             "{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?}",
-            e.event,
+            key,
             e.t_s,
             e.altitude_m,
             e.downrange_m,
@@ -466,9 +466,9 @@ fn events_table(r: &RocketReport) -> String {
         "mass_kg",
     ])
     .with_title("Events (altitude above the site)");
-    for e in &r.events {
+    for (label, e) in r.events.iter().map(|e| (&e.label, &e.state)) {
         t.push([
-            e.label.clone(),
+            label.clone(),
             fx(e.t_s, 4),
             fx(e.altitude_m, 3),
             fx(e.downrange_m, 3),
@@ -593,7 +593,7 @@ pub(crate) fn stability_table(s: &StabilityOut) -> String {
         fx(s.cg_lift_off_m, 4),
         fx(s.cg_burnout_m, 4),
     ));
-    let mut row = |name: &str, m: &MarginOut| {
+    let mut row = |name: &str, m: &MarginPoint| {
         t.push([
             name.to_string(),
             fx(m.t_s, 3),

@@ -694,9 +694,11 @@ impl EventKind {
     }
 }
 
-/// The state of the flight at an event.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The state of the flight at an event (serialised without its kind, which the report
+/// keys).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct FlightEvent {
+    #[serde(skip)]
     pub kind: EventKind,
     pub t_s: f64,
     /// Above the site, m.
@@ -830,7 +832,7 @@ pub struct Landing {
 }
 
 /// The static margin at one instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct MarginPoint {
     pub t_s: f64,
     pub altitude_m: f64,

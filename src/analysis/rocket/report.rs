@@ -77,7 +77,8 @@ impl LaunchEcho {
     }
 }
 
-/// One event of the flight.
+/// One event of the flight: its key, and the state then (time, altitude above the site,
+/// east/north/downrange of the rail, speeds, Mach, q̄, mass).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct EventReport {
     /// snake_case key ("rail_exit", "deployment_2", "impact").
@@ -85,18 +86,8 @@ pub struct EventReport {
     /// The label for people, with the devices' names ("deploy main").
     #[serde(skip)]
     pub label: String,
-    pub t_s: f64,
-    /// Above the site.
-    pub altitude_m: f64,
-    pub east_m: f64,
-    pub north_m: f64,
-    pub downrange_m: f64,
-    pub speed_m_s: f64,
-    pub vertical_speed_m_s: f64,
-    pub airspeed_m_s: f64,
-    pub mach: f64,
-    pub q_pa: f64,
-    pub mass_kg: f64,
+    #[serde(flatten)]
+    pub state: FlightEvent,
 }
 
 impl EventReport {
@@ -104,17 +95,7 @@ impl EventReport {
         EventReport {
             event: e.kind.key(),
             label: f.event_label(&e.kind),
-            t_s: e.t_s,
-            altitude_m: e.altitude_m,
-            east_m: e.east_m,
-            north_m: e.north_m,
-            downrange_m: e.downrange_m,
-            speed_m_s: e.speed_m_s,
-            vertical_speed_m_s: e.vertical_speed_m_s,
-            airspeed_m_s: e.airspeed_m_s,
-            mach: e.mach,
-            q_pa: e.q_pa,
-            mass_kg: e.mass_kg,
+            state: *e,
         }
     }
 }
@@ -245,32 +226,6 @@ impl LandingOut {
     }
 }
 
-/// The static margin at one instant of the flight (stations aft of the nose tip).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct MarginOut {
-    pub t_s: f64,
-    pub altitude_m: f64,
-    pub mach: f64,
-    pub cg_m: f64,
-    pub cp_m: f64,
-    pub cn_alpha_per_rad: f64,
-    pub margin_cal: f64,
-}
-
-impl From<&MarginPoint> for MarginOut {
-    fn from(m: &MarginPoint) -> MarginOut {
-        MarginOut {
-            t_s: m.t_s,
-            altitude_m: m.altitude_m,
-            mach: m.mach,
-            cg_m: m.cg_m,
-            cp_m: m.cp_m,
-            cn_alpha_per_rad: m.cn_alpha_per_rad,
-            margin_cal: m.margin_cal,
-        }
-    }
-}
-
 /// One component of Barrowman's build-up at Mach 0.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ComponentOut {
@@ -291,10 +246,10 @@ pub struct StabilityOut {
     pub cp_m: f64,
     pub cg_lift_off_m: f64,
     pub cg_burnout_m: f64,
-    pub lift_off: MarginOut,
-    pub rail_exit: Option<MarginOut>,
-    pub burnout: Option<MarginOut>,
-    pub minimum: MarginOut,
+    pub lift_off: MarginPoint,
+    pub rail_exit: Option<MarginPoint>,
+    pub burnout: Option<MarginPoint>,
+    pub minimum: MarginPoint,
 }
 
 /// The largest angle of attack of the ascent (6-DOF).
@@ -433,7 +388,7 @@ impl RocketReport {
 
     /// The ascent's minimum static margin (located exactly: when and where) when it is
     /// below `required_cal`; None when the margin holds or the rocket has no geometry.
-    pub fn stability_shortfall(&self, required_cal: f64) -> Option<&MarginOut> {
+    pub fn stability_shortfall(&self, required_cal: f64) -> Option<&MarginPoint> {
         let s = self.stability.as_ref()?;
         (s.minimum.margin_cal < required_cal).then_some(&s.minimum)
     }
@@ -457,10 +412,10 @@ fn stability(model: &RocketModel, f: &Flight) -> Option<StabilityOut> {
         cp_m: st.cp_m,
         cg_lift_off_m: st.lift_off.cg_m,
         cg_burnout_m: st.burnout.cg_m,
-        lift_off: (&track.lift_off).into(),
-        rail_exit: track.rail_exit.as_ref().map(MarginOut::from),
-        burnout: track.burnout.as_ref().map(MarginOut::from),
-        minimum: (&track.minimum).into(),
+        lift_off: track.lift_off,
+        rail_exit: track.rail_exit,
+        burnout: track.burnout,
+        minimum: track.minimum,
     })
 }
 
