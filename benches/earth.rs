@@ -3,13 +3,17 @@
 //! 100 Hz output (18,001 samples), rtol 1e-10 — the same run as `flightmech orient
 //! aircraft/b747.toml --six-dof --earth wgs84 --duration "180 s" --dt "0.01 s"` without
 //! the CSV writing — next to the same flight on the flat Earth; and NESC check-case 9
-//! (the cannonball, 30 s, rtol 1e-12, as `flightmech verify` flies it). Prints the step and
-//! RHS counts; the real-time factor is 180 s over the measured time.
+//! (the cannonball, 30 s, rtol 1e-12, as `flightmech verify` flies it); and NESC check-case
+//! 11, the F-16 of aircraft/f16_nesc.toml (DAVE-ML tables) trimmed on the rotating Earth
+//! and flown 180 s with 100 Hz output at the CLI's default tolerances (the run of
+//! `flightmech orient aircraft/f16_nesc.toml --six-dof --earth wgs84 --latitude 36.019167deg
+//! --longitude -75.674444deg --heading 45deg --duration "180 s" --dt "0.01 s"`). Prints the
+//! step and RHS counts; the real-time factor is 180 s over the measured time.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use flightmech::analysis::orient::{simulate_six_dof, SixDofConfig};
 use flightmech::analysis::round_earth::{
-    earth_eom, initial_from_flat, simulate_earth, EarthFlightConfig,
+    earth_eom, initial_from_flat, simulate_earth, trim_earth, EarthFlightConfig, EarthTrimRequest,
 };
 use flightmech::analysis::trim::{TrimCondition, TrimRequest, Trimmer};
 use flightmech::integrate::Tolerances;
@@ -152,5 +156,71 @@ fn nesc_cannonball(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, b747_180s, nesc_cannonball);
+fn f16_case11(c: &mut Criterion) {
+    let ac = flightmech::input::vehicle::load_aircraft(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/aircraft/f16_nesc.toml"
+    )))
+    .unwrap();
+    let ft = flightmech::units::FT_M;
+    let cond = TrimCondition {
+        request: TrimRequest::Level,
+        airspeed_m_s: 400.0 * std::f64::consts::SQRT_2 * ft,
+        altitude_m: ac.condition.altitude_m,
+        temperature_offset_k: 0.0,
+    };
+    let trim = Trimmer::new(&ac).unwrap().trim(&cond, None).unwrap();
+    let earth = earth_eom(&Eom::new(&ac).unwrap(), Earth::WGS84).unwrap();
+    let req = EarthTrimRequest {
+        position: Geodetic {
+            latitude_rad: 36.019167f64.to_radians(),
+            longitude_rad: (-75.674444f64).to_radians(),
+            altitude_m: 10_013.0 * ft,
+        },
+        airspeed_m_s: cond.airspeed_m_s,
+        heading_rad: 45f64.to_radians(),
+        guess_alpha_rad: trim.alpha_rad,
+        guess_controls: trim.controls,
+        temperature_offset_k: 0.0,
+        disturbance: None,
+        follow_local_level: false,
+    };
+    let et = trim_earth(&earth, &req).unwrap();
+    let cfg = EarthFlightConfig {
+        initial: et.initial,
+        controls: et.controls,
+        schedule: None,
+        temperature_offset_k: 0.0,
+        duration_s: 180.0,
+        output_dt_s: 0.01,
+        tolerances: Tolerances {
+            rtol: 1e-10,
+            atol: 1e-12,
+            ..Default::default()
+        },
+        disturbance: None,
+    };
+    let r = simulate_earth(&earth, &cfg, &mut |_| {}).unwrap();
+    eprintln!(
+        "F-16 NESC case 11, 180 s, 100 Hz output: {} accepted steps, {} rejected, {} RHS evaluations, {} samples",
+        r.stats.accepted, r.stats.rejected, r.stats.rhs_evals, r.samples
+    );
+    let mut g = c.benchmark_group("earth_six_dof");
+    g.sample_size(10).measurement_time(Duration::from_secs(10));
+    g.bench_function("f16_nesc11_wgs84_180s_dt0.01_rtol1e-10", |b| {
+        b.iter(|| {
+            let r = simulate_earth(&earth, black_box(&cfg), &mut |s| {
+                black_box(s);
+            })
+            .unwrap();
+            black_box(r.last)
+        })
+    });
+    g.bench_function("f16_nesc11_round_earth_trim", |b| {
+        b.iter(|| black_box(trim_earth(&earth, black_box(&req)).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, b747_180s, nesc_cannonball, f16_case11);
 criterion_main!(benches);

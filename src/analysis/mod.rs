@@ -3,6 +3,7 @@
 
 pub mod modes;
 pub mod orient;
+pub mod orient_report;
 pub mod performance;
 pub mod rocket;
 pub mod round_earth;

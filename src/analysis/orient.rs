@@ -799,6 +799,7 @@ impl FlatModel<'_> {
         self.disturbance.map(|d| {
             d.at(
                 t,
+                -x[12],
                 &crate::physics::eom::dcm_body_from_ned(&Vector4::new(x[6], x[7], x[8], x[9])),
             )
         })

@@ -12,7 +12,7 @@ use crate::physics::aero::Controls;
 use crate::physics::earth::{c_ned_from_ecef, Earth, Geodetic};
 use crate::physics::eom::{Eom, EomError, State};
 use crate::physics::eom_ecef::{
-    ecef_state, local_view_at, EcefEom, EcefInitial, EcefState, RateFrame, Q, R, W,
+    ecef_state, local_view_at, EcefEom, EcefInitial, EcefState, RateFrame, Q, R, V, W,
 };
 use crate::physics::rigid_body::{quat_dot_stabilised, QUAT_NORM_GAIN_PER_S};
 use crate::physics::turbulence::Disturbance;
@@ -83,9 +83,10 @@ impl EarthModel<'_> {
         y: &EcefState,
         c: &Controls,
     ) -> Result<crate::physics::eom_ecef::EcefEvaluation, EomError> {
-        let air = self
-            .disturbance
-            .map(|d| d.at(t, &self.eom.c_body_from_ned(y)));
+        let air = self.disturbance.map(|d| {
+            let (c_bn, g) = self.eom.local_attitude(y);
+            d.at(t, g.altitude_m, &c_bn)
+        });
         self.eom.evaluate(y, c, self.dt_k, air.as_ref())
     }
 }
@@ -237,4 +238,171 @@ pub fn initial_from_flat(x: &State, position: Geodetic, heading_rad: f64) -> Ece
 /// Build the round-Earth equations of an aircraft's `Eom` on `earth`.
 pub fn earth_eom(eom: &Eom, earth: Earth) -> Result<EcefEom, OrientError> {
     EcefEom::new(eom.clone(), earth).map_err(|e| OrientError::Input(e.to_string()))
+}
+
+/// A wings-level, unaccelerated trim on the round, rotating Earth: the request.
+#[derive(Clone, Debug)]
+pub struct EarthTrimRequest {
+    pub position: Geodetic,
+    /// Airspeed (true), m/s; the Earth-relative velocity adds the wind at the start.
+    pub airspeed_m_s: f64,
+    /// True heading, which is also the course in still air, rad.
+    pub heading_rad: f64,
+    /// The flat-Earth trim the solution starts from: [α, δe, throttle] and the other
+    /// controls (held).
+    pub guess_alpha_rad: f64,
+    pub guess_controls: Controls,
+    pub temperature_offset_k: f64,
+    /// The air's motion at t = 0 (its steady wind is part of the trimmed state).
+    pub disturbance: Option<Disturbance>,
+    /// `true`: the body starts at rest in the local NED frame (its rates relative to the
+    /// Earth are the transport rate, so it stays level as it flies); `false`: at rest
+    /// relative to the Earth (zero Earth-relative rates — the NESC check-cases' initial
+    /// condition, as their tools' first rows show), so the attitude drifts relative to the
+    /// turning local frame.
+    pub follow_local_level: bool,
+}
+
+/// A round-Earth trim: the initial condition and the controls.
+#[derive(Clone, Copy, Debug)]
+pub struct EarthTrim {
+    pub initial: EcefInitial,
+    pub controls: Controls,
+    pub alpha_rad: f64,
+    /// Newton iterations taken.
+    pub iterations: usize,
+    /// Final residual [V̇ (m/s²), v̇_down (m/s²), q̇ (rad/s²)].
+    pub residual: [f64; 3],
+}
+
+/// Transport rate of the local NED frame relative to the Earth, NED axes, rad/s
+/// (Titterton & Weston, *Strapdown Inertial Navigation Technology*, 2nd ed., eq. 3.52):
+/// ρ = (v_E/(R_N + h), −v_N/(R_M + h), −v_E tan φ/(R_N + h)), with the prime-vertical radius
+/// R_N = a/√(1 − e² sin²φ) and the meridian radius R_M = a(1 − e²)/(1 − e² sin²φ)^{3/2}.
+pub fn transport_rate_ned(earth: &Earth, g: &Geodetic, v_ned: &Vector3<f64>) -> Vector3<f64> {
+    let e2 = earth.eccentricity_squared();
+    let s = g.latitude_rad.sin();
+    let d = 1.0 - e2 * s * s;
+    let rn = earth.equatorial_radius_m / d.sqrt() + g.altitude_m;
+    let rm = earth.equatorial_radius_m * (1.0 - e2) / (d * d.sqrt()) + g.altitude_m;
+    Vector3::new(
+        v_ned.y / rn,
+        -v_ned.x / rm,
+        -v_ned.y * g.latitude_rad.tan() / rn,
+    )
+}
+
+impl EarthTrimRequest {
+    /// The initial condition of pitch attitude θ = α (γ = 0, wings level) at this request,
+    /// with the rates of [`EarthTrimRequest::follow_local_level`].
+    fn initial(&self, earth: &Earth, alpha_rad: f64) -> EcefInitial {
+        use crate::physics::rigid_body::{dcm_body_from_ned, quat_from_euler321};
+        let euler = Vector3::new(0.0, alpha_rad, self.heading_rad);
+        let c_bn = dcm_body_from_ned(&quat_from_euler321(euler.x, euler.y, euler.z));
+        let (sa, ca) = alpha_rad.sin_cos();
+        let air_body = Vector3::new(ca, 0.0, sa) * self.airspeed_m_s;
+        let wind_ned = self.disturbance.as_ref().map_or(Vector3::zeros(), |d| {
+            c_bn.transpose() * d.at(0.0, self.position.altitude_m, &c_bn).velocity_body_m_s
+        });
+        let v_ned = c_bn.transpose() * air_body + wind_ned;
+        EcefInitial {
+            position: self.position,
+            velocity_ned_m_s: v_ned,
+            euler_ned_rad: euler,
+            rates_body_rad_s: if self.follow_local_level {
+                c_bn * transport_rate_ned(earth, &self.position, &v_ned)
+            } else {
+                Vector3::zeros()
+            },
+            rates_relative_to: RateFrame::Earth,
+        }
+    }
+}
+
+/// Trim wings-level, unaccelerated flight on `eom`'s round Earth: find α (= θ), δe and the
+/// throttle that zero the rate of the Earth-relative speed, the vertical acceleration in
+/// local NED (d v_NED/dt = C_ne v̇_ECEF − ρ × v_NED, ρ the transport rate) and the pitch
+/// acceleration, by Newton's method with a finite-difference Jacobian from the flat-Earth
+/// trim (at most 30 iterations; converged when every residual is below 1e-9 in SI units).
+/// The lateral balance is not trimmed (as NESC's README trims cases 11–12).
+pub fn trim_earth(eom: &EcefEom, req: &EarthTrimRequest) -> Result<EarthTrim, OrientError> {
+    let residual = |z: &[f64; 3]| -> Result<[f64; 3], OrientError> {
+        let init = req.initial(&eom.earth, z[0]);
+        let y = ecef_state(&eom.earth, &init);
+        let mut c = req.guess_controls;
+        c.elevator_rad = z[1];
+        c.throttle = z[2];
+        let air = req.disturbance.as_ref().map(|d| {
+            let (c_bn, g) = eom.local_attitude(&y);
+            d.at(0.0, g.altitude_m, &c_bn)
+        });
+        let ev = eom
+            .evaluate(&y, &c, req.temperature_offset_k, air.as_ref())
+            .map_err(|e| OrientError::Numerical6(format!("round-Earth trim: {e}")))?;
+        let g = &req.position;
+        let c_ne = c_ned_from_ecef(g.latitude_rad, g.longitude_rad);
+        let v = init.velocity_ned_m_s;
+        let a_ecef = Vector3::new(ev.y_dot[V], ev.y_dot[V + 1], ev.y_dot[V + 2]);
+        let a_ned = c_ne * a_ecef - transport_rate_ned(&eom.earth, g, &v).cross(&v);
+        Ok([v.dot(&a_ned) / v.norm(), a_ned.z, ev.y_dot[W + 1]])
+    };
+    if !(req.airspeed_m_s.is_finite() && req.airspeed_m_s > 0.0) {
+        return Err(OrientError::Input(format!(
+            "round-Earth trim: the airspeed must be positive (got {} m/s)",
+            req.airspeed_m_s
+        )));
+    }
+    let mut z = [
+        req.guess_alpha_rad,
+        req.guess_controls.elevator_rad,
+        req.guess_controls.throttle,
+    ];
+    const STEPS: [f64; 3] = [1e-7, 1e-7, 1e-7];
+    const MAX_ITER: usize = 30;
+    for it in 0..MAX_ITER {
+        let r0 = residual(&z)?;
+        if r0.iter().all(|r| r.abs() < 1e-9) {
+            let mut c = req.guess_controls;
+            c.elevator_rad = z[1];
+            c.throttle = z[2];
+            return Ok(EarthTrim {
+                initial: req.initial(&eom.earth, z[0]),
+                controls: c,
+                alpha_rad: z[0],
+                iterations: it,
+                residual: r0,
+            });
+        }
+        let mut jac = Matrix3::zeros();
+        for k in 0..3 {
+            let mut zk = z;
+            zk[k] += STEPS[k];
+            let rk = residual(&zk)?;
+            for i in 0..3 {
+                jac[(i, k)] = (rk[i] - r0[i]) / STEPS[k];
+            }
+        }
+        let dz = jac
+            .lu()
+            .solve(&-Vector3::from(r0))
+            .ok_or_else(|| {
+                OrientError::Numerical6(
+                    "round-Earth trim: singular Jacobian (α, δe and the throttle do not control the speed, climb and pitch)".into(),
+                )
+            })?;
+        for k in 0..3 {
+            z[k] += dz[k];
+        }
+        if z.iter().any(|v| !v.is_finite()) {
+            return Err(OrientError::Numerical6(
+                "round-Earth trim: the Newton iteration diverged".into(),
+            ));
+        }
+    }
+    Err(OrientError::Numerical6(format!(
+        "round-Earth trim: no convergence in {MAX_ITER} Newton iterations (last α {} deg, δe {} deg, throttle {})",
+        z[0].to_degrees(),
+        z[1].to_degrees(),
+        z[2]
+    )))
 }

@@ -1274,6 +1274,7 @@ pub(crate) mod test_aircraft {
                 longitude_rad: 0.0,
                 heading_rad: 0.0,
             },
+            wind: Default::default(),
             aero: AeroModel::Derivatives(Box::new(d)),
             propulsion: Propulsion {
                 kind: EngineKind::Jet {

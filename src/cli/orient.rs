@@ -10,7 +10,11 @@ use crate::analysis::orient::{
     simulate, OrientConfig, OrientError, OrientResult, Sample, TorqueInterp, TorqueSchedule,
     TorqueTable,
 };
+use crate::analysis::orient_report::{
+    aero_balance, aero_parts, OrientBody, OrientReport, RotationReport, ROTATION_NAMES,
+};
 use crate::integrate::Tolerances;
+use crate::report::output::AtomicFile;
 use crate::report::plot::{Figure, Legend, Panel};
 use crate::report::table::{num, Table};
 use crate::units::{parse_expect, parse_list, Dim};
@@ -187,6 +191,12 @@ pub struct Args {
         requires = "six_dof"
     )]
     pub gust: Option<String>,
+    /// --six-dof: a steady wind "SPEED from DIRECTION" (the azimuth it blows from), e.g.
+    /// "10 m/s from 270 deg"; replaces the vehicle's `[condition] wind` (a constant wind or
+    /// a profile against altitude, the format of a rocket's `[launch] wind`). The trim is
+    /// relative to the air; the start's wind is added to the ground speed.
+    #[arg(long, allow_hyphen_values = true, value_name = "SPEED from DIRECTION")]
+    pub wind: Option<String>,
     #[command(flatten)]
     pub output: OutputArgs,
     // --plot: p, q, r and φ, θ, ψ against time (with --six-dof also α, β, airspeed,
@@ -411,67 +421,6 @@ fn aero_moments(
     })
 }
 
-/// The aerodynamic balance at t = 0 (the study's hand calculation), for the summary.
-fn aero_balance(a: &crate::analysis::orient::AeroMoments, w0: &Vector3<f64>) -> Option<[f64; 6]> {
-    let f = a.forces(w0).ok()?;
-    let mut air = a.air;
-    air.p_rad_s = w0.x;
-    air.q_rad_s = w0.y;
-    air.r_rad_s = w0.z;
-    let (l, d, y) = f.lift_drag_side_n(&air);
-    let m = f.moment_body_n_m;
-    Some([l, d, y, m.x, m.y, m.z])
-}
-
-/// One row of the surface-by-surface balance at t = 0.
-struct PartRow {
-    name: String,
-    kind: &'static str,
-    half: &'static str,
-    /// Lift, drag, side force in the freestream wind axes, N.
-    lds_n: (f64, f64, f64),
-    force_body_n: Vector3<f64>,
-    arm_body_m: Vector3<f64>,
-    moment_body_n_m: Vector3<f64>,
-    area_m2: f64,
-    downwash_rad: Option<f64>,
-}
-
-/// The moment balance at t = 0, part by part, from one full evaluation of the model (so the
-/// tail sees the wing's downwash), with the model's total.
-fn aero_parts(
-    a: &crate::analysis::orient::AeroMoments,
-    w0: &Vector3<f64>,
-) -> Option<(Vec<PartRow>, crate::physics::aero::AeroForces)> {
-    use crate::physics::aero::{Half, PartKind};
-    let air = a.air_at(w0);
-    let mut rows = Vec::new();
-    let total = a
-        .forces_by_part(w0, &mut |p| {
-            rows.push(PartRow {
-                name: p.name.to_string(),
-                kind: match p.kind {
-                    PartKind::Surface(_) => "surface",
-                    PartKind::Body => "body",
-                    PartKind::Derivatives => "derivatives",
-                },
-                half: match p.half {
-                    Half::Right => "right",
-                    Half::Left => "left",
-                    Half::Whole => "whole",
-                },
-                lds_n: p.lift_drag_side_n(&air),
-                force_body_n: p.force_body_n,
-                arm_body_m: p.arm_body_m,
-                moment_body_n_m: p.moment_body_n_m,
-                area_m2: p.area_m2,
-                downwash_rad: p.downwash_rad,
-            })
-        })
-        .ok()?;
-    Some((rows, total))
-}
-
 fn parts_table(a: &crate::analysis::orient::AeroMoments, w0: &Vector3<f64>) -> Option<String> {
     let (rows, total) = aero_parts(a, w0)?;
     let air = a.air_at(w0);
@@ -485,23 +434,21 @@ fn parts_table(a: &crate::analysis::orient::AeroMoments, w0: &Vector3<f64>) -> O
     let mut sum_f = Vector3::zeros();
     let mut sum_m = Vector3::zeros();
     for r in &rows {
-        sum_f += r.force_body_n;
-        sum_m += r.moment_body_n_m;
-        let (l, d, y) = r.lds_n;
-        let m = r.moment_body_n_m;
+        sum_f += Vector3::from(r.force_body_n);
+        sum_m += Vector3::new(r.l_n_m, r.m_n_m, r.n_n_m);
         let arm = r.arm_body_m;
         t.push([
             r.name.clone(),
             r.half.to_string(),
-            num(l, 9),
-            num(d, 9),
-            num(y, 9),
-            num(arm.x, 6),
-            num(arm.y, 6),
-            num(arm.z, 6),
-            num(m.x, 9),
-            num(m.y, 9),
-            num(m.z, 9),
+            num(r.lift_n, 9),
+            num(r.drag_n, 9),
+            num(r.side_force_n, 9),
+            num(arm[0], 6),
+            num(arm[1], 6),
+            num(arm[2], 6),
+            num(r.l_n_m, 9),
+            num(r.m_n_m, 9),
+            num(r.n_n_m, 9),
         ]);
     }
     let (sl, sd, sy) = crate::physics::aero::lift_drag_side_n(&sum_f, &air);
@@ -526,42 +473,23 @@ fn parts_table(a: &crate::analysis::orient::AeroMoments, w0: &Vector3<f64>) -> O
         ]);
     }
     let mut out = t.render();
-    for r in rows.iter().filter(|r| r.downwash_rad.is_some()) {
-        out.push_str(&format!(
-            "downwash at `{}` ({}): {} deg\n",
-            r.name,
-            r.half,
-            num(r.downwash_rad.unwrap_or(0.0).to_degrees(), 9)
-        ));
+    for r in &rows {
+        if let Some(dw) = r.downwash_deg {
+            out.push_str(&format!(
+                "downwash at `{}` ({}): {} deg\n",
+                r.name,
+                r.half,
+                num(dw, 9)
+            ));
+        }
     }
     Some(out)
 }
 
-fn parts_json(a: &crate::analysis::orient::AeroMoments, w0: &Vector3<f64>) -> serde_json::Value {
-    let Some((rows, _)) = aero_parts(a, w0) else {
-        return serde_json::Value::Null;
-    };
-    let v3 = |v: &Vector3<f64>| [v.x, v.y, v.z];
-    serde_json::Value::Array(
-        rows.iter()
-            .map(|r| {
-                serde_json::json!({
-                    "name": r.name, "kind": r.kind, "half": r.half,
-                    "lift_n": r.lds_n.0, "drag_n": r.lds_n.1, "side_force_n": r.lds_n.2,
-                    "force_body_n": v3(&r.force_body_n),
-                    "arm_body_m": v3(&r.arm_body_m),
-                    "l_n_m": r.moment_body_n_m.x, "m_n_m": r.moment_body_n_m.y, "n_n_m": r.moment_body_n_m.z,
-                    "area_m2": r.area_m2,
-                    "downwash_deg": r.downwash_rad.map(f64::to_degrees),
-                })
-            })
-            .collect(),
-    )
-}
-
-/// Streams the history CSV; remembers the first write error.
+/// Streams the history CSV into an [`AtomicFile`] (renamed into place when the run
+/// succeeds); remembers the first write error.
 struct History {
-    out: std::io::BufWriter<std::fs::File>,
+    out: AtomicFile,
     error: Option<std::io::Error>,
 }
 
@@ -598,149 +526,20 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             ("--elevator", &args.elevator),
             ("--aileron", &args.aileron),
             ("--rudder", &args.rudder),
+            ("--wind", &args.wind),
         ] {
             if v.is_some() {
                 return Err(CliError::input_msg(format!(
-                    "{flag} applies to --six-dof or --aero only"
+                    "{flag} applies to --six-dof{} only",
+                    if flag == "--wind" { "" } else { " or --aero" }
                 )));
             }
         }
     }
     // 1. Flags and file → validated configuration.
-    let mut vehicle_name: Option<String> = None;
-    let mut aircraft = None;
-    let inertia = match (&args.inertia, &args.vehicle) {
-        (Some(text), _) => parse_inertia(text)?,
-        (None, Some(path)) => {
-            let ac = crate::input::vehicle::load_aircraft(path).map_err(CliError::input)?;
-            vehicle_name = Some(ac.name.clone());
-            let j = ac.mass.inertia_body_kg_m2;
-            aircraft = Some(ac);
-            j
-        }
-        (None, None) => {
-            return Err(CliError::input_msg(
-                "give a vehicle file or --inertia \"Ixx,Iyy,Izz,Ixz kg*m^2\"",
-            ))
-        }
-    };
-    if args.inertia.is_some() {
-        if let Some(p) = &args.vehicle {
-            eprintln!(
-                "note: --inertia replaces the inertia tensor of `{}`",
-                p.display()
-            );
-            vehicle_name = Some(p.display().to_string());
-        }
-    }
-    let interp = match args.torque_interp {
-        InterpArg::Linear => TorqueInterp::Linear,
-        InterpArg::Step => TorqueInterp::Step,
-    };
-    let torque = match (&args.torque, &args.torque_file) {
-        _ if args.aero => {
-            let ac = aircraft
-                .as_ref()
-                .ok_or_else(|| CliError::input_msg("--aero needs a vehicle file"))?;
-            TorqueSchedule::Aero(Box::new(aero_moments(&args, ac)?))
-        }
-        (Some(text), _) => {
-            let v = parse_list(text, Dim::TORQUE, 3).map_err(|e| unit_err("--torque", e))?;
-            TorqueSchedule::Constant(Vector3::new(v[0], v[1], v[2]))
-        }
-        (None, Some(path)) => TorqueSchedule::Table(read_torque_file(path, interp)?),
-        (None, None) => TorqueSchedule::Constant(Vector3::zeros()),
-    };
-    let rates =
-        parse_list(&args.rates, Dim::ANGULAR_RATE, 3).map_err(|e| unit_err("--rates", e))?;
-    let att = parse_list(&args.attitude, Dim::ANGLE, 3).map_err(|e| unit_err("--attitude", e))?;
-    let duration_s =
-        parse_expect(&args.duration, Dim::TIME).map_err(|e| unit_err("--duration", e))?;
-    let dt_s = parse_expect(&args.dt, Dim::TIME).map_err(|e| unit_err("--dt", e))?;
-    if !(duration_s > 0.0 && duration_s.is_finite()) {
-        return Err(CliError::input_msg(format!(
-            "--duration must be positive (got {duration_s} s)"
-        )));
-    }
-    if !(dt_s > 0.0 && dt_s.is_finite()) {
-        return Err(CliError::input_msg(format!(
-            "--dt must be positive (got {dt_s} s)"
-        )));
-    }
-    if duration_s / dt_s > 1e8 {
-        return Err(CliError::input_msg(format!(
-            "--dt {dt_s} s over --duration {duration_s} s gives more than 1e8 output rows; use a larger --dt"
-        )));
-    }
-    for (flag, v) in [("--rtol", args.rtol), ("--atol", args.atol)] {
-        if !(v.is_finite() && v > 0.0 && v < 1.0) {
-            return Err(CliError::input_msg(format!(
-                "{flag} must be in (0, 1) (got {v})"
-            )));
-        }
-    }
-    if args.rtol < 1e-14 {
-        return Err(CliError::input_msg(format!(
-            "--rtol {} is below what double precision can deliver (use ≥ 1e-14)",
-            args.rtol
-        )));
-    }
-    let cfg = OrientConfig {
-        inertia_kg_m2: inertia,
-        rates_rad_s: Vector3::new(rates[0], rates[1], rates[2]),
-        attitude_rad: Vector3::new(att[0], att[1], att[2]),
-        torque,
-        duration_s,
-        output_dt_s: dt_s,
-        tolerances: Tolerances {
-            rtol: args.rtol,
-            atol: args.atol,
-            ..Default::default()
-        },
-    };
-
+    let (cfg, vehicle_name) = rotation_config(&args)?;
     // 2. Run, streaming the history.
-    let mut history = match &args.output.output {
-        Some(path) => {
-            let f = std::fs::File::create(path)
-                .map_err(|e| CliError::io(&format!("cannot create `{}`", path.display()), e))?;
-            let mut h = History {
-                out: std::io::BufWriter::new(f),
-                error: None,
-            };
-            if let Err(e) = writeln!(h.out, "{HISTORY_HEADER}") {
-                h.error = Some(e);
-            }
-            Some(h)
-        }
-        None => None,
-    };
-    let mut trace = args
-        .plot
-        .plot
-        .as_ref()
-        .map(|_| plot::Trace::new(6, (duration_s / dt_s).ceil() as u64 + 2));
-    let result = simulate(&cfg, &mut |s| {
-        if let Some(h) = history.as_mut() {
-            h.row(s)
-        }
-        if let Some(tr) = trace.as_mut() {
-            tr.push(s.t_s, &sample_values_deg(s));
-        }
-    });
-    let result = match result {
-        Ok(r) => r,
-        Err(OrientError::Input(m)) => return Err(CliError::input_msg(m)),
-        Err(OrientError::Numerical(e)) => return Err(CliError::numerical(e)),
-        Err(OrientError::Numerical6(m)) => return Err(CliError::numerical(m)),
-    };
-    if let (Some(mut h), Some(path)) = (history, &args.output.output) {
-        let err = h.error.take().or_else(|| h.out.flush().err());
-        if let Some(e) = err {
-            return Err(CliError::io(&format!("writing `{}`", path.display()), e));
-        }
-    }
-
+    let (result, trace) = run_rotation(&args, &cfg)?;
     // 3. Report.
     let warnings = result.warnings();
     for w in &warnings {
@@ -763,9 +562,36 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     }
     let text = match args.output.format {
         Format::Table => render_table(&args, &cfg, vehicle_name.as_deref(), &result, &warnings),
-        Format::Json => render_json(&args, &cfg, vehicle_name.as_deref(), &result, &warnings),
+        Format::Json => {
+            let report = OrientReport {
+                version: env!("CARGO_PKG_VERSION"),
+                mode: "rotation",
+                vehicle: vehicle_name.clone(),
+                vehicle_file: args.vehicle.as_ref().map(|p| p.display().to_string()),
+                body: OrientBody::Rotation(Box::new(RotationReport::new(
+                    &cfg,
+                    &result,
+                    args.torque_file.as_ref().map(|p| p.display().to_string()),
+                ))),
+                warnings,
+            };
+            json_text(&report)?
+        }
         Format::Csv => render_csv(&result),
     };
+    print_summary(&text)
+}
+
+/// The report as the JSON of `report::output::to_json`, newline-terminated.
+fn json_text(report: &OrientReport) -> Result<String, CliError> {
+    let mut s = crate::report::output::to_json("orient", report)
+        .map_err(|e| CliError::numerical(format!("serialising the report: {e}")))?;
+    s.push('\n');
+    Ok(s)
+}
+
+/// Write the summary to stdout.
+fn print_summary(text: &str) -> Result<Outcome, CliError> {
     let mut stdout = std::io::stdout().lock();
     stdout
         .write_all(text.as_bytes())
@@ -774,14 +600,169 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     Ok(Outcome::Success)
 }
 
-const NAMES: [&str; 6] = [
-    "p_deg_s",
-    "q_deg_s",
-    "r_deg_s",
-    "phi_deg",
-    "theta_deg",
-    "psi_deg",
-];
+/// The inertia tensor (from --inertia or the vehicle) and the vehicle's name, if any.
+fn rotation_inertia(
+    args: &Args,
+) -> Result<(Matrix3<f64>, Option<String>, Option<crate::model::Aircraft>), CliError> {
+    match (&args.inertia, &args.vehicle) {
+        (Some(text), p) => {
+            let j = parse_inertia(text)?;
+            if let Some(p) = p {
+                eprintln!(
+                    "note: --inertia replaces the inertia tensor of `{}`",
+                    p.display()
+                );
+            }
+            Ok((j, p.as_ref().map(|p| p.display().to_string()), None))
+        }
+        (None, Some(path)) => {
+            let ac = crate::input::vehicle::load_aircraft(path).map_err(CliError::input)?;
+            Ok((ac.mass.inertia_body_kg_m2, Some(ac.name.clone()), Some(ac)))
+        }
+        (None, None) => Err(CliError::input_msg(
+            "give a vehicle file or --inertia \"Ixx,Iyy,Izz,Ixz kg*m^2\"",
+        )),
+    }
+}
+
+/// --duration and --dt: positive, at most 1e8 output rows.
+fn duration_and_dt(args: &Args) -> Result<(f64, f64), CliError> {
+    let duration_s =
+        parse_expect(&args.duration, Dim::TIME).map_err(|e| unit_err("--duration", e))?;
+    let dt_s = parse_expect(&args.dt, Dim::TIME).map_err(|e| unit_err("--dt", e))?;
+    if !(duration_s > 0.0 && duration_s.is_finite()) {
+        return Err(CliError::input_msg(format!(
+            "--duration must be positive (got {duration_s} s)"
+        )));
+    }
+    if !(dt_s > 0.0 && dt_s.is_finite()) {
+        return Err(CliError::input_msg(format!(
+            "--dt must be positive (got {dt_s} s)"
+        )));
+    }
+    if duration_s / dt_s > 1e8 {
+        return Err(CliError::input_msg(format!(
+            "--dt {dt_s} s over --duration {duration_s} s gives more than 1e8 output rows; use a larger --dt"
+        )));
+    }
+    Ok((duration_s, dt_s))
+}
+
+/// --rtol and --atol: in (0, 1), rtol ≥ 1e-14.
+fn tolerances(args: &Args) -> Result<Tolerances, CliError> {
+    for (flag, v) in [("--rtol", args.rtol), ("--atol", args.atol)] {
+        if !(v.is_finite() && v > 0.0 && v < 1.0) {
+            return Err(CliError::input_msg(format!(
+                "{flag} must be in (0, 1) (got {v})"
+            )));
+        }
+    }
+    if args.rtol < 1e-14 {
+        return Err(CliError::input_msg(format!(
+            "--rtol {} is below what double precision can deliver (use ≥ 1e-14)",
+            args.rtol
+        )));
+    }
+    Ok(Tolerances {
+        rtol: args.rtol,
+        atol: args.atol,
+        ..Default::default()
+    })
+}
+
+/// The validated rotational run of the flags and the vehicle file.
+fn rotation_config(args: &Args) -> Result<(OrientConfig, Option<String>), CliError> {
+    let (inertia, vehicle_name, aircraft) = rotation_inertia(args)?;
+    let interp = match args.torque_interp {
+        InterpArg::Linear => TorqueInterp::Linear,
+        InterpArg::Step => TorqueInterp::Step,
+    };
+    let torque = match (&args.torque, &args.torque_file) {
+        _ if args.aero => {
+            let ac = aircraft
+                .as_ref()
+                .ok_or_else(|| CliError::input_msg("--aero needs a vehicle file"))?;
+            TorqueSchedule::Aero(Box::new(aero_moments(args, ac)?))
+        }
+        (Some(text), _) => {
+            let v = parse_list(text, Dim::TORQUE, 3).map_err(|e| unit_err("--torque", e))?;
+            TorqueSchedule::Constant(Vector3::new(v[0], v[1], v[2]))
+        }
+        (None, Some(path)) => TorqueSchedule::Table(read_torque_file(path, interp)?),
+        (None, None) => TorqueSchedule::Constant(Vector3::zeros()),
+    };
+    let rates =
+        parse_list(&args.rates, Dim::ANGULAR_RATE, 3).map_err(|e| unit_err("--rates", e))?;
+    let att = parse_list(&args.attitude, Dim::ANGLE, 3).map_err(|e| unit_err("--attitude", e))?;
+    let (duration_s, dt_s) = duration_and_dt(args)?;
+    let cfg = OrientConfig {
+        inertia_kg_m2: inertia,
+        rates_rad_s: Vector3::new(rates[0], rates[1], rates[2]),
+        attitude_rad: Vector3::new(att[0], att[1], att[2]),
+        torque,
+        duration_s,
+        output_dt_s: dt_s,
+        tolerances: tolerances(args)?,
+    };
+    Ok((cfg, vehicle_name))
+}
+
+/// An orient error as the CLI's (exit 2 for input, numerical otherwise).
+fn orient_err(e: OrientError) -> CliError {
+    match e {
+        OrientError::Input(m) => CliError::input_msg(m),
+        OrientError::Numerical(e) => CliError::numerical(e),
+        OrientError::Numerical6(m) => CliError::numerical(m),
+    }
+}
+
+/// Integrate the rotational run, streaming the history to `-o` (renamed into place on
+/// success) and keeping the plot's samples.
+fn run_rotation(
+    args: &Args,
+    cfg: &OrientConfig,
+) -> Result<(OrientResult, Option<plot::Trace>), CliError> {
+    let mut history = match &args.output.output {
+        Some(path) => {
+            let f = AtomicFile::create(path)
+                .map_err(|e| CliError::io(&format!("cannot create `{}`", path.display()), e))?;
+            let mut h = History {
+                out: f,
+                error: None,
+            };
+            if let Err(e) = writeln!(h.out, "{HISTORY_HEADER}") {
+                h.error = Some(e);
+            }
+            Some(h)
+        }
+        None => None,
+    };
+    let mut trace = args
+        .plot
+        .plot
+        .as_ref()
+        .map(|_| plot::Trace::new(6, (cfg.duration_s / cfg.output_dt_s).ceil() as u64 + 2));
+    let result = simulate(cfg, &mut |s| {
+        if let Some(h) = history.as_mut() {
+            h.row(s)
+        }
+        if let Some(tr) = trace.as_mut() {
+            tr.push(s.t_s, &sample_values_deg(s));
+        }
+    })
+    .map_err(orient_err)?;
+    if let Some(h) = history {
+        let dest = h.out.dest().display().to_string();
+        let r = match h.error {
+            Some(e) => Err(e),
+            None => h.out.commit(),
+        };
+        r.map_err(|e| CliError::io(&format!("writing `{dest}`"), e))?;
+    }
+    Ok((result, trace))
+}
+
+const NAMES: [&str; 6] = ROTATION_NAMES;
 
 fn sample_values_deg(s: &Sample) -> [f64; 6] {
     let w = s.rates_rad_s.map(f64::to_degrees);
@@ -802,6 +783,51 @@ fn short(t: f64) -> String {
 
 fn opt(v: Option<f64>, sig: usize) -> String {
     v.map_or_else(|| "n/a (zero at t = 0)".to_string(), |x| num(x, sig))
+}
+
+/// The torque line(s) of the table summary.
+fn torque_text(args: &Args, cfg: &OrientConfig) -> String {
+    match &cfg.torque {
+        TorqueSchedule::Constant(v) => format!(
+            "constant L, M, N = {}, {}, {} N·m",
+            num(v.x, 9),
+            num(v.y, 9),
+            num(v.z, 9)
+        ),
+        TorqueSchedule::Aero(a) => {
+            let mut text = format!(
+                "aerodynamic (--aero): alpha {} deg, beta {} deg, V {} m/s, rho {} kg/m^3, elevator {} deg, aileron {} deg, rudder {} deg",
+                num(a.air.alpha_rad.to_degrees(), 6),
+                num(a.air.beta_rad.to_degrees(), 6),
+                num(a.air.airspeed_m_s, 6),
+                num(a.air.density_kg_m3, 6),
+                num(a.controls.elevator_rad.to_degrees(), 6),
+                num(a.controls.aileron_rad.to_degrees(), 6),
+                num(a.controls.rudder_rad.to_degrees(), 6),
+            );
+            if let Some(b) = aero_balance(a, &cfg.rates_rad_s) {
+                text.push_str(&format!(
+                    "\nbalance at t = 0: lift_n {}  drag_n {}  side_force_n {}  l_n_m {}  m_n_m {}  n_n_m {}",
+                    num(b.lift_n, 9), num(b.drag_n, 9), num(b.side_force_n, 9), num(b.l_n_m, 9), num(b.m_n_m, 9), num(b.n_n_m, 9)
+                ));
+            }
+            if let Some(p) = parts_table(a, &cfg.rates_rad_s) {
+                text.push_str("\n\n");
+                text.push_str(p.trim_end());
+            }
+            text
+        }
+        TorqueSchedule::Table(t) => format!(
+            "table `{}`, {} rows, {:?} interpolation",
+            args.torque_file
+                .as_deref()
+                .map(Path::display)
+                .map(|d| d.to_string())
+                .unwrap_or_default(),
+            t.times_s().len(),
+            t.interp()
+        ),
+    }
 }
 
 fn render_table(
@@ -826,47 +852,7 @@ fn render_table(
         num(-j[(0, 2)], 9),
         num(-j[(1, 2)], 9)
     ));
-    let torque = match &cfg.torque {
-        TorqueSchedule::Constant(v) => format!(
-            "constant L, M, N = {}, {}, {} N·m",
-            num(v.x, 9),
-            num(v.y, 9),
-            num(v.z, 9)
-        ),
-        TorqueSchedule::Aero(a) => {
-            let mut text = format!(
-                "aerodynamic (--aero): alpha {} deg, beta {} deg, V {} m/s, rho {} kg/m^3, elevator {} deg, aileron {} deg, rudder {} deg",
-                num(a.air.alpha_rad.to_degrees(), 6),
-                num(a.air.beta_rad.to_degrees(), 6),
-                num(a.air.airspeed_m_s, 6),
-                num(a.air.density_kg_m3, 6),
-                num(a.controls.elevator_rad.to_degrees(), 6),
-                num(a.controls.aileron_rad.to_degrees(), 6),
-                num(a.controls.rudder_rad.to_degrees(), 6),
-            );
-            if let Some(b) = aero_balance(a, &cfg.rates_rad_s) {
-                text.push_str(&format!(
-                    "\nbalance at t = 0: lift_n {}  drag_n {}  side_force_n {}  l_n_m {}  m_n_m {}  n_n_m {}",
-                    num(b[0], 9), num(b[1], 9), num(b[2], 9), num(b[3], 9), num(b[4], 9), num(b[5], 9)
-                ));
-            }
-            if let Some(p) = parts_table(a, &cfg.rates_rad_s) {
-                text.push_str("\n\n");
-                text.push_str(p.trim_end());
-            }
-            text
-        }
-        TorqueSchedule::Table(t) => format!(
-            "table `{}`, {} rows, {:?} interpolation",
-            args.torque_file
-                .as_deref()
-                .map(Path::display)
-                .map(|d| d.to_string())
-                .unwrap_or_default(),
-            t.times_s().len(),
-            t.interp()
-        ),
-    };
+    let torque = torque_text(args, cfg);
     out.push_str(&format!(
         "torque: {torque}\nduration_s {}  output dt_s {}  rtol {:e}  atol {:e}\n\n",
         cfg.duration_s, cfg.output_dt_s, cfg.tolerances.rtol, cfg.tolerances.atol
@@ -934,112 +920,6 @@ fn render_table(
     out
 }
 
-fn sample_json(s: &Sample) -> serde_json::Value {
-    let v = sample_values_deg(s);
-    serde_json::json!({
-        "t_s": s.t_s,
-        "p_deg_s": v[0], "q_deg_s": v[1], "r_deg_s": v[2],
-        "phi_deg": v[3], "theta_deg": v[4], "psi_deg": v[5],
-        "quaternion": [s.quaternion[0], s.quaternion[1], s.quaternion[2], s.quaternion[3]],
-        "l_n_m": s.torque_n_m.x, "m_n_m": s.torque_n_m.y, "n_n_m": s.torque_n_m.z,
-        "kinetic_energy_j": s.kinetic_energy_j,
-        "h_inertial_kg_m2_s": [s.h_inertial_kg_m2_s.x, s.h_inertial_kg_m2_s.y, s.h_inertial_kg_m2_s.z],
-    })
-}
-
-fn render_json(
-    args: &Args,
-    cfg: &OrientConfig,
-    vehicle: Option<&str>,
-    r: &OrientResult,
-    warnings: &[String],
-) -> String {
-    let j = cfg.inertia_kg_m2;
-    let rows: Vec<Vec<f64>> = (0..3)
-        .map(|i| (0..3).map(|k| j[(i, k)]).collect())
-        .collect();
-    let torque = match &cfg.torque {
-        TorqueSchedule::Constant(v) => {
-            serde_json::json!({"kind": "constant", "torque_n_m": [v.x, v.y, v.z]})
-        }
-        TorqueSchedule::Aero(a) => {
-            let b = aero_balance(a, &cfg.rates_rad_s);
-            serde_json::json!({
-                "kind": "aero",
-                "alpha_deg": a.air.alpha_rad.to_degrees(),
-                "beta_deg": a.air.beta_rad.to_degrees(),
-                "airspeed_m_s": a.air.airspeed_m_s,
-                "density_kg_m3": a.air.density_kg_m3,
-                "elevator_deg": a.controls.elevator_rad.to_degrees(),
-                "aileron_deg": a.controls.aileron_rad.to_degrees(),
-                "rudder_deg": a.controls.rudder_rad.to_degrees(),
-                "balance_t0": b.map(|b| serde_json::json!({
-                    "lift_n": b[0], "drag_n": b[1], "side_force_n": b[2],
-                    "l_n_m": b[3], "m_n_m": b[4], "n_n_m": b[5],
-                })),
-            })
-        }
-        TorqueSchedule::Table(t) => serde_json::json!({
-            "kind": "table",
-            "file": args.torque_file.as_ref().map(|p| p.display().to_string()),
-            "rows": t.times_s().len(),
-            "interp": match t.interp() { TorqueInterp::Linear => "linear", TorqueInterp::Step => "step" },
-        }),
-    };
-    let mut ext = serde_json::Map::new();
-    for (k, name) in NAMES.iter().enumerate() {
-        let e = &r.extremes[k];
-        ext.insert(
-            name.to_string(),
-            serde_json::json!({
-                "min": e.min.to_degrees(), "t_min_s": e.t_min_s,
-                "max": e.max.to_degrees(), "t_max_s": e.t_max_s,
-            }),
-        );
-    }
-    let v = serde_json::json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "command": "orient",
-        "vehicle": vehicle,
-        "vehicle_file": args.vehicle.as_ref().map(|p| p.display().to_string()),
-        "inputs": {
-            "inertia_kg_m2": rows,
-            "rates_deg_s": sample_values_deg(&r.initial)[..3],
-            "attitude_deg": [cfg.attitude_rad.x.to_degrees(), cfg.attitude_rad.y.to_degrees(), cfg.attitude_rad.z.to_degrees()],
-            "torque": torque,
-            "duration_s": cfg.duration_s,
-            "output_dt_s": cfg.output_dt_s,
-            "rtol": cfg.tolerances.rtol,
-            "atol": cfg.tolerances.atol,
-            "integrator": "dopri5",
-        },
-        "initial": sample_json(&r.initial),
-        "final": sample_json(&r.last),
-        "extremes": ext,
-        "energy_drift_rel": r.energy_drift_rel,
-        "momentum_drift_rel": r.momentum_drift_rel,
-        "quaternion_norm_error": r.quaternion_norm_error,
-        "solver": {
-            "accepted_steps": r.stats.accepted,
-            "rejected_steps": r.stats.rejected,
-            "rhs_evaluations": r.stats.rhs_evals,
-            "phases": r.phases,
-            "output_samples": r.samples,
-        },
-        "warnings": warnings,
-    });
-    let mut v = v;
-    if let TorqueSchedule::Aero(a) = &cfg.torque {
-        v["surfaces"] = parts_json(a, &cfg.rates_rad_s);
-        v["surfaces_axes"] = serde_json::json!(
-            "lift_n, drag_n, side_force_n: freestream wind axes; force_body_n, arm_body_m (area-weighted quarter-chord point from the CG), l_n_m, m_n_m, n_n_m (about the CG): body axes x forward, y right, z down"
-        );
-    }
-    let mut s = serde_json::to_string_pretty(&v).unwrap_or_else(|_| "{}".into());
-    s.push('\n');
-    s
-}
-
 fn render_csv(r: &OrientResult) -> String {
     let mut head: Vec<String> = vec!["t_final_s".into()];
     let mut row: Vec<String> = vec![r.last.t_s.to_string()];
@@ -1083,13 +963,16 @@ fn render_csv(r: &OrientResult) -> String {
 mod six_dof {
     use super::*;
     use crate::analysis::orient::{
-        simulate_six_dof_in_air, SixDofConfig, SixDofResult, SixDofSample,
+        simulate_six_dof_in_air, turn_heading, SixDofConfig, SixDofResult, SixDofSample,
+    };
+    use crate::analysis::orient_report::{
+        EarthSampleReport, SixDofInputs, SixDofReport, SixDofSampleReport,
     };
     use crate::analysis::round_earth::{
-        earth_eom, initial_from_flat, simulate_earth, EarthFlightConfig, EarthSample,
+        earth_eom, simulate_earth, trim_earth, EarthFlightConfig, EarthSample, EarthTrimRequest,
     };
-    use crate::analysis::trim::{TrimCondition, TrimError, TrimRequest, Trimmer};
-    use crate::model::AirspeedSpec;
+    use crate::analysis::trim::{TrimCondition, TrimError, TrimRequest, TrimResult, Trimmer};
+    use crate::model::{Aircraft, AirspeedSpec};
     use crate::physics::atmosphere;
     use crate::physics::earth::{Earth, Geodetic};
     use crate::physics::eom::Eom;
@@ -1097,17 +980,10 @@ mod six_dof {
         mil_f_8785c_params, DiscreteGust, Disturbance, Severity, TurbulenceAxes, TurbulenceField,
         TurbulenceForm, TurbulenceSpec,
     };
+    use crate::physics::wind::WindProfile;
 
     /// Columns added to the history on a round Earth.
     const GEODETIC_COLUMNS: &str = "lat_deg,lon_deg";
-
-    fn geodetic_row(s: &EarthSample) -> String {
-        format!(
-            "{},{}",
-            s.geodetic.latitude_rad.to_degrees(),
-            s.geodetic.longitude_rad.to_degrees()
-        )
-    }
 
     /// `--earth` (with `--no-earth-rotation`): `None` for the flat Earth.
     fn earth_model(args: &Args) -> Result<Option<Earth>, CliError> {
@@ -1147,7 +1023,7 @@ mod six_dof {
         }
     }
 
-    fn heading(args: &Args, ac: &crate::model::Aircraft) -> Result<f64, CliError> {
+    fn heading(args: &Args, ac: &Aircraft) -> Result<f64, CliError> {
         let h = angle_or("--heading", &args.heading, ac.condition.heading_rad)?;
         if !(h.abs() <= std::f64::consts::TAU) {
             return Err(CliError::input_msg(format!(
@@ -1158,9 +1034,9 @@ mod six_dof {
         Ok(h)
     }
 
-    /// The start point: latitude/longitude from the flags or [condition], altitude the
-    /// trim's geometric altitude (taken as the height above the ellipsoid).
-    fn start_position(args: &Args, ac: &crate::model::Aircraft) -> Result<Geodetic, CliError> {
+    /// The start point: latitude/longitude from the flags or [condition], at `altitude_m`
+    /// (the trim's geometric altitude, taken as the height above the ellipsoid).
+    fn start_position(args: &Args, ac: &Aircraft, altitude_m: f64) -> Result<Geodetic, CliError> {
         let lat = angle_or("--latitude", &args.latitude, ac.condition.latitude_rad)?;
         let lon = angle_or("--longitude", &args.longitude, ac.condition.longitude_rad)?;
         if !(lat.abs() <= std::f64::consts::FRAC_PI_2) {
@@ -1178,7 +1054,7 @@ mod six_dof {
         Ok(Geodetic {
             latitude_rad: lat,
             longitude_rad: lon,
-            altitude_m: 0.0, // replaced by the trim state's altitude
+            altitude_m,
         })
     }
 
@@ -1211,46 +1087,86 @@ mod six_dof {
         Ok(g)
     }
 
-    /// `--turbulence` and `--gust`: the air's motion for the run (`None`: still air).
+    /// `--wind "SPEED from DIRECTION"` (a constant wind: the speed and the azimuth it blows
+    /// from, e.g. "10 m/s from 270 deg"), else the vehicle's `[condition] wind`.
+    pub(super) fn wind(args: &Args, ac: &Aircraft) -> Result<WindProfile, CliError> {
+        let Some(text) = &args.wind else {
+            return Ok(ac.wind.clone());
+        };
+        let bad = |m: String| {
+            CliError::input_msg(format!(
+                "--wind `{text}`: {m}; expected SPEED from DIRECTION, e.g. \"10 m/s from 270 deg\" (the azimuth it blows from); a profile goes in the vehicle file's [condition.wind]"
+            ))
+        };
+        let (sp, dir) = text
+            .split_once(" from ")
+            .ok_or_else(|| bad("no ` from `".into()))?;
+        let speed = parse_expect(sp.trim(), Dim::VELOCITY).map_err(|e| bad(e.to_string()))?;
+        let from = parse_expect(dir.trim(), Dim::ANGLE).map_err(|e| bad(e.to_string()))?;
+        if !(speed.is_finite() && (0.0..=100.0).contains(&speed)) {
+            return Err(bad(format!("speed {speed} m/s is outside 0 … 100 m/s")));
+        }
+        if !(from.is_finite() && from.abs() <= std::f64::consts::TAU) {
+            return Err(bad(format!(
+                "direction {} deg is outside ±360 deg",
+                from.to_degrees()
+            )));
+        }
+        Ok(WindProfile::constant(speed, from))
+    }
+
+    /// `--turbulence`: the record for the run.
+    fn turbulence(
+        args: &Args,
+        ac: &Aircraft,
+        sev: TurbulenceArg,
+        h_m: f64,
+        cond: &TrimCondition,
+    ) -> Result<TurbulenceField, CliError> {
+        let form = match args.turbulence_model.unwrap_or(TurbulenceModelArg::Dryden) {
+            TurbulenceModelArg::Dryden => TurbulenceForm::Dryden,
+            TurbulenceModelArg::Vonkarman => TurbulenceForm::VonKarman,
+        };
+        let severity = match sev {
+            TurbulenceArg::Light => Severity::Light,
+            TurbulenceArg::Moderate => Severity::Moderate,
+            TurbulenceArg::Severe => Severity::Severe,
+        };
+        let params = mil_f_8785c_params(form, severity, h_m);
+        let spec = TurbulenceSpec {
+            form,
+            params,
+            airspeed_m_s: cond.airspeed_m_s,
+            span_m: ac.reference.span_m,
+            axes: if params.low_altitude {
+                TurbulenceAxes::Level {
+                    heading_rad: heading(args, ac)?,
+                }
+            } else {
+                TurbulenceAxes::Body
+            },
+            seed: args.seed.unwrap_or(1),
+        };
+        let (duration_s, _) = duration_and_dt(args)?;
+        TurbulenceField::generate(&spec, duration_s)
+            .map_err(|m| CliError::input_msg(format!("--turbulence: {m}")))
+    }
+
+    /// `--wind` (or the file's), `--turbulence` and `--gust`: the air's motion for the run
+    /// (`None`: still air).
     fn disturbance(
         args: &Args,
-        ac: &crate::model::Aircraft,
-        trim: &crate::analysis::trim::TrimResult,
+        ac: &Aircraft,
+        trim: &TrimResult,
         cond: &TrimCondition,
     ) -> Result<Option<Disturbance>, CliError> {
         let mut d = Disturbance::default();
+        let w = wind(args, ac)?;
+        if !w.is_calm() {
+            d.wind = Some(w);
+        }
         if let Some(sev) = args.turbulence {
-            let form = match args.turbulence_model.unwrap_or(TurbulenceModelArg::Dryden) {
-                TurbulenceModelArg::Dryden => TurbulenceForm::Dryden,
-                TurbulenceModelArg::Vonkarman => TurbulenceForm::VonKarman,
-            };
-            let severity = match sev {
-                TurbulenceArg::Light => Severity::Light,
-                TurbulenceArg::Moderate => Severity::Moderate,
-                TurbulenceArg::Severe => Severity::Severe,
-            };
-            let h = -trim.state[12];
-            let params = mil_f_8785c_params(form, severity, h);
-            let spec = TurbulenceSpec {
-                form,
-                params,
-                airspeed_m_s: cond.airspeed_m_s,
-                span_m: ac.reference.span_m,
-                axes: if params.low_altitude {
-                    TurbulenceAxes::Level {
-                        heading_rad: heading(args, ac)?,
-                    }
-                } else {
-                    TurbulenceAxes::Body
-                },
-                seed: args.seed.unwrap_or(1),
-            };
-            let duration_s =
-                parse_expect(&args.duration, Dim::TIME).map_err(|e| unit_err("--duration", e))?;
-            d.turbulence = Some(
-                TurbulenceField::generate(&spec, duration_s)
-                    .map_err(|m| CliError::input_msg(format!("--turbulence: {m}")))?,
-            );
+            d.turbulence = Some(turbulence(args, ac, sev, -trim.state[12], cond)?);
         }
         if let Some(g) = &args.gust {
             d.gust = Some(parse_gust(g, cond.airspeed_m_s)?);
@@ -1258,46 +1174,8 @@ mod six_dof {
         Ok((!d.is_empty()).then_some(d))
     }
 
-    const HEADER: &str = "t_s,p_deg_s,q_deg_s,r_deg_s,phi_deg,theta_deg,psi_deg,l_n_m,m_n_m,n_n_m,u_m_s,v_m_s,w_m_s,north_m,east_m,alt_m,tas_m_s,alpha_deg,beta_deg,elevator_deg,aileron_deg,rudder_deg,throttle";
-
-    fn row(s: &SixDofSample) -> String {
-        let x = &s.x;
-        let m = s.moment_body_n_m;
-        let d = f64::to_degrees;
-        format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            s.t_s,
-            d(x[3]),
-            d(x[4]),
-            d(x[5]),
-            d(s.euler_rad.x),
-            d(s.euler_rad.y),
-            d(s.euler_rad.z),
-            m.x,
-            m.y,
-            m.z,
-            x[0],
-            x[1],
-            x[2],
-            x[10],
-            x[11],
-            s.altitude_m,
-            s.airspeed_m_s,
-            d(s.alpha_rad),
-            d(s.beta_rad),
-            d(s.controls.elevator_rad),
-            d(s.controls.aileron_rad),
-            d(s.controls.rudder_rad),
-            s.controls.throttle
-        )
-    }
-
-    pub fn run(args: &Args) -> Result<Outcome, CliError> {
-        let path = args
-            .vehicle
-            .as_ref()
-            .ok_or_else(|| CliError::input_msg("--six-dof needs a vehicle file"))?;
-        let ac = crate::input::vehicle::load_aircraft(path).map_err(CliError::input)?;
+    /// The trim condition of the flags or [condition].
+    fn trim_condition(args: &Args, ac: &Aircraft) -> Result<TrimCondition, CliError> {
         let dt_k = ac.condition.temperature_offset_k;
         let altitude_m = match &args.altitude {
             Some(t) => parse_expect(t, Dim::LENGTH).map_err(|e| unit_err("--altitude", e))?,
@@ -1313,152 +1191,245 @@ mod six_dof {
                 AirspeedSpec::Mach(m) => m * atm.speed_of_sound_m_s,
             },
         };
-        let angle = |flag: &str, v: &Option<String>| -> Result<f64, CliError> {
-            v.as_deref().map_or(Ok(0.0), |t| {
-                parse_expect(t, Dim::ANGLE).map_err(|e| unit_err(flag, e))
-            })
-        };
-        let (de, da, dr) = (
-            angle("--elevator", &args.elevator)?,
-            angle("--aileron", &args.aileron)?,
-            angle("--rudder", &args.rudder)?,
-        );
-        let duration_s =
-            parse_expect(&args.duration, Dim::TIME).map_err(|e| unit_err("--duration", e))?;
-        let dt_s = parse_expect(&args.dt, Dim::TIME).map_err(|e| unit_err("--dt", e))?;
-        if !(duration_s > 0.0 && dt_s > 0.0 && duration_s / dt_s <= 1e8) {
-            return Err(CliError::input_msg(
-                "--duration and --dt must be positive, with at most 1e8 output rows",
-            ));
-        }
-        let cond = TrimCondition {
+        Ok(TrimCondition {
             request: TrimRequest::Level,
             airspeed_m_s,
             altitude_m,
             temperature_offset_k: dt_k,
-        };
-        let trim_err = |e: TrimError| match e {
+        })
+    }
+
+    fn trim_err(e: TrimError) -> CliError {
+        match e {
             TrimError::BadInput(m) => CliError::input_msg(format!("trim: {m}")),
             TrimError::Infeasible { reason, .. } => {
                 CliError::infeasible(format!("no level trim for the initial state: {reason}"))
             }
             TrimError::Numerical(m) => CliError::numerical(format!("trim: {m}")),
-        };
+        }
+    }
+
+    /// Everything a 6-DOF run needs, from the flags and the vehicle file.
+    struct Setup {
+        ac: Aircraft,
+        cond: TrimCondition,
+        trim: TrimResult,
+        /// The flat-Earth run (its x0 is replaced on a round Earth).
+        cfg: SixDofConfig,
+        earth: Option<Earth>,
+        disturbance: Option<Disturbance>,
+    }
+
+    fn setup(args: &Args) -> Result<Setup, CliError> {
+        let path = args
+            .vehicle
+            .as_ref()
+            .ok_or_else(|| CliError::input_msg("--six-dof needs a vehicle file"))?;
+        let ac = crate::input::vehicle::load_aircraft(path).map_err(CliError::input)?;
+        let (duration_s, dt_s) = duration_and_dt(args)?;
+        let cond = trim_condition(args, &ac)?;
         let trim = Trimmer::new(&ac)
             .map_err(trim_err)?
             .trim(&cond, None)
             .map_err(trim_err)?;
         let mut controls = trim.controls;
-        controls.elevator_rad += de;
-        controls.aileron_rad += da;
-        controls.rudder_rad += dr;
+        controls.elevator_rad += angle_flag("--elevator", &args.elevator)?;
+        controls.aileron_rad += angle_flag("--aileron", &args.aileron)?;
+        controls.rudder_rad += angle_flag("--rudder", &args.rudder)?;
         let schedule = match &args.control_file {
             Some(p) => Some(read_control_file(p, trim.controls.flap_rad)?),
             None => None,
         };
-        let eom = Eom::new(&ac).map_err(CliError::input_msg)?;
+        let disturbance = disturbance(args, &ac, &trim, &cond)?;
+        // The trim flies north in still air; --heading turns it, and the start's wind is
+        // added to the Earth-relative velocity (the trim is relative to the air).
+        let h = heading(args, &ac)?;
+        let mut x0 = if h == 0.0 {
+            trim.state
+        } else {
+            turn_heading(&trim.state, h)
+        };
+        if let Some(w) = disturbance.as_ref().and_then(|d| d.wind.as_ref()) {
+            let q = nalgebra::Vector4::new(x0[6], x0[7], x0[8], x0[9]);
+            let vw = crate::physics::rigid_body::dcm_body_from_ned(&q) * w.wind_ned_m_s(-x0[12]);
+            for k in 0..3 {
+                x0[k] += vw[k];
+            }
+        }
         let cfg = SixDofConfig {
-            x0: {
-                // The trim flies north; --heading turns it (0: the trim state itself).
-                let h = heading(args, &ac)?;
-                if h == 0.0 {
-                    trim.state
-                } else {
-                    crate::analysis::orient::turn_heading(&trim.state, h)
-                }
-            },
+            x0,
             controls,
             schedule,
-            temperature_offset_k: dt_k,
+            temperature_offset_k: cond.temperature_offset_k,
             duration_s,
             output_dt_s: dt_s,
-            tolerances: Tolerances {
-                rtol: args.rtol,
-                atol: args.atol,
-                ..Default::default()
-            },
+            tolerances: tolerances(args)?,
         };
-        let earth = earth_model(args)?;
-        let disturbance = disturbance(args, &ac, &trim, &cond)?;
-        let header = if earth.is_some() {
-            format!("{HEADER},{GEODETIC_COLUMNS}")
-        } else {
-            HEADER.to_string()
+        Ok(Setup {
+            earth: earth_model(args)?,
+            ac,
+            cond,
+            trim,
+            cfg,
+            disturbance,
+        })
+    }
+
+    /// The history CSV (`-o`), written through an [`AtomicFile`].
+    struct HistoryOut {
+        file: AtomicFile,
+        error: Option<std::io::Error>,
+    }
+
+    impl HistoryOut {
+        fn create(path: &Path, header: &str) -> Result<HistoryOut, CliError> {
+            let mut file = AtomicFile::create(path)
+                .map_err(|e| CliError::io(&format!("cannot create `{}`", path.display()), e))?;
+            let error = writeln!(file, "{header}").err();
+            Ok(HistoryOut { file, error })
+        }
+        fn row(&mut self, s: &SixDofSample, extra: Option<&EarthSample>) {
+            if self.error.is_some() {
+                return;
+            }
+            let r = write_row(&mut self.file, s, extra);
+            self.error = r.err();
+        }
+        fn commit(self) -> Result<(), CliError> {
+            let dest = self.file.dest().display().to_string();
+            match self.error {
+                Some(e) => Err(e),
+                None => self.file.commit(),
+            }
+            .map_err(|e| CliError::io(&format!("writing the history `{dest}`"), e))
+        }
+    }
+
+    /// One history row (`{}` on f64 prints the shortest decimal that reads back the same).
+    fn write_row(
+        w: &mut dyn Write,
+        s: &SixDofSample,
+        extra: Option<&EarthSample>,
+    ) -> std::io::Result<()> {
+        let v = SixDofSampleReport::new(s).csv_values();
+        let mut line = v.map(|x| x.to_string()).join(",");
+        if let Some(e) = extra {
+            line.push_str(&format!(
+                ",{},{}",
+                e.geodetic.latitude_rad.to_degrees(),
+                e.geodetic.longitude_rad.to_degrees()
+            ));
+        }
+        writeln!(w, "{line}")
+    }
+
+    /// The run's outcome: the summary, and on a round Earth the first and last samples and
+    /// the round-Earth trim's iterations.
+    struct Flown {
+        r: SixDofResult,
+        earth: Option<(EarthSample, EarthSample, usize)>,
+    }
+
+    /// Fly the set-up run (flat or round Earth), streaming to the history and the plot.
+    fn fly(
+        args: &Args,
+        su: &Setup,
+        sink: &mut dyn FnMut(&SixDofSample, Option<&EarthSample>),
+    ) -> Result<Flown, CliError> {
+        let eom = Eom::new(&su.ac).map_err(CliError::input_msg)?;
+        let cfg = &su.cfg;
+        let Some(earth) = su.earth else {
+            let r =
+                simulate_six_dof_in_air(&eom, cfg, su.disturbance.as_ref(), &mut |s| sink(s, None))
+                    .map_err(orient_err)?;
+            return Ok(Flown { r, earth: None });
+        };
+        let eeom = earth_eom(&eom, earth).map_err(orient_err)?;
+        let req = EarthTrimRequest {
+            position: start_position(args, &su.ac, -su.trim.state[12])?,
+            airspeed_m_s: su.cond.airspeed_m_s,
+            heading_rad: heading(args, &su.ac)?,
+            guess_alpha_rad: su.trim.alpha_rad,
+            guess_controls: su.trim.controls,
+            temperature_offset_k: cfg.temperature_offset_k,
+            disturbance: su.disturbance.clone(),
+            follow_local_level: true,
+        };
+        let et = trim_earth(&eeom, &req).map_err(orient_err)?;
+        // The increments of --elevator etc. act on the round-Earth trim's controls.
+        let mut controls = cfg.controls;
+        controls.elevator_rad += et.controls.elevator_rad - su.trim.controls.elevator_rad;
+        controls.throttle = et.controls.throttle;
+        let ecfg = EarthFlightConfig {
+            initial: et.initial,
+            controls,
+            schedule: cfg.schedule.clone(),
+            temperature_offset_k: cfg.temperature_offset_k,
+            duration_s: cfg.duration_s,
+            output_dt_s: cfg.output_dt_s,
+            tolerances: cfg.tolerances,
+            disturbance: su.disturbance.clone(),
+        };
+        let mut ends: Option<(EarthSample, EarthSample)> = None;
+        let r = simulate_earth(&eeom, &ecfg, &mut |s| {
+            sink(&s.six, Some(s));
+            match &mut ends {
+                Some((_, last)) => *last = *s,
+                None => ends = Some((*s, *s)),
+            }
+        })
+        .map_err(orient_err)?;
+        Ok(Flown {
+            r,
+            earth: ends.map(|(a, b)| (a, b, et.iterations)),
+        })
+    }
+
+    pub fn run(args: &Args) -> Result<Outcome, CliError> {
+        let su = setup(args)?;
+        let header = match su.earth {
+            Some(_) => format!("{},{GEODETIC_COLUMNS}", SixDofSampleReport::CSV_HEADER),
+            None => SixDofSampleReport::CSV_HEADER.to_string(),
         };
         let mut out = match &args.output.output {
-            Some(p) => {
-                let f = std::fs::File::create(p)
-                    .map_err(|e| CliError::io(&format!("cannot create `{}`", p.display()), e))?;
-                let mut w = std::io::BufWriter::new(f);
-                writeln!(w, "{header}").map_err(|e| CliError::io("writing the history", e))?;
-                Some((w, None::<std::io::Error>))
-            }
+            Some(p) => Some(HistoryOut::create(p, &header)?),
             None => None,
         };
+        let (duration_s, dt_s) = (su.cfg.duration_s, su.cfg.output_dt_s);
         let mut trace =
             args.plot.plot.as_ref().map(|_| {
                 plot::Trace::new(plot::SIX_DOF_COLS, (duration_s / dt_s).ceil() as u64 + 2)
             });
-        let mut last_geodetic = None;
-        let mut first_geodetic = None;
-        let r = {
-            let mut write_row = |s: &SixDofSample, extra: Option<&str>| {
-                if let Some((w, err)) = out.as_mut() {
-                    if err.is_none() {
-                        let r = match extra {
-                            Some(e) => writeln!(w, "{},{e}", row(s)),
-                            None => writeln!(w, "{}", row(s)),
-                        };
-                        if let Err(e) = r {
-                            *err = Some(e);
-                        }
-                    }
-                }
-                if let Some(tr) = trace.as_mut() {
-                    tr.push(s.t_s, &plot::six_dof_values(s));
-                }
-            };
-            match earth {
-                None => simulate_six_dof_in_air(&eom, &cfg, disturbance.as_ref(), &mut |s| {
-                    write_row(s, None)
-                }),
-                Some(earth) => {
-                    let position = Geodetic {
-                        altitude_m: -cfg.x0[12],
-                        ..start_position(args, &ac)?
-                    };
-                    let ecfg = EarthFlightConfig {
-                        initial: initial_from_flat(&cfg.x0, position, 0.0),
-                        controls: cfg.controls,
-                        schedule: cfg.schedule.clone(),
-                        temperature_offset_k: cfg.temperature_offset_k,
-                        duration_s: cfg.duration_s,
-                        output_dt_s: cfg.output_dt_s,
-                        tolerances: cfg.tolerances,
-                        disturbance,
-                    };
-                    let eeom =
-                        earth_eom(&eom, earth).map_err(|e| CliError::input_msg(e.to_string()))?;
-                    simulate_earth(&eeom, &ecfg, &mut |s| {
-                        let g = geodetic_row(s);
-                        write_row(&s.six, Some(&g));
-                        first_geodetic.get_or_insert_with(|| g.clone());
-                        last_geodetic = Some(g);
-                    })
-                }
+        let flown = fly(args, &su, &mut |s, e| {
+            if let Some(h) = out.as_mut() {
+                h.row(s, e);
             }
-        };
-        let r = match r {
-            Ok(r) => r,
-            Err(OrientError::Input(m)) => return Err(CliError::input_msg(m)),
-            Err(OrientError::Numerical(e)) => return Err(CliError::numerical(e)),
-            Err(OrientError::Numerical6(m)) => return Err(CliError::numerical(m)),
-        };
-        if let Some((mut w, err)) = out {
-            if let Some(e) = err.or_else(|| w.flush().err()) {
-                return Err(CliError::io("writing the history", e));
+            if let Some(tr) = trace.as_mut() {
+                tr.push(s.t_s, &plot::six_dof_values(s));
             }
+        })?;
+        if let Some(h) = out {
+            h.commit()?;
         }
+        let warnings = warnings(&flown.r);
+        for w in &warnings {
+            eprintln!("warning: {w}");
+        }
+        if let (Some(mut tr), Some(p)) = (trace, &args.plot.plot) {
+            tr.finish();
+            plot::note_stride(&tr);
+            let title = format!("orient --six-dof: {}", su.ac.name);
+            write_plot(&plot::six_dof_figure(&title, &tr), p)?;
+        }
+        let text = match args.output.format {
+            Format::Json => json_text(&report(args, &su, &flown, warnings))?,
+            Format::Csv => csv(&header, &flown)?,
+            Format::Table => table(args, &su, &flown, &warnings),
+        };
+        print_summary(&text)
+    }
+
+    fn warnings(r: &SixDofResult) -> Vec<String> {
         let mut warnings = Vec::new();
         if let Some(t) = r.ground_contact_s {
             warnings.push(format!(
@@ -1468,76 +1439,139 @@ mod six_dof {
         if let Some((t, n)) = r.gimbal_lock {
             warnings.push(format!("|theta| came within 1 deg of 90 deg first at t = {t:.3} s ({n} samples): phi and psi are ill-defined there"));
         }
-        for w in &warnings {
-            eprintln!("warning: {w}");
-        }
-        if let (Some(mut tr), Some(p)) = (trace, &args.plot.plot) {
-            tr.finish();
-            plot::note_stride(&tr);
-            let title = format!("orient --six-dof: {}", ac.name);
-            write_plot(&plot::six_dof_figure(&title, &tr), p)?;
-        }
-        let text = match args.output.format {
-            Format::Json => json(&ac.name, &cond, &trim, &controls, &cfg, args, &r, &warnings),
-            Format::Csv => match (&last_geodetic, &first_geodetic) {
-                (Some(g1), Some(g0)) => format!(
-                    "{header}\n{},{g0}\n{},{g1}\n",
-                    row(&r.initial),
-                    row(&r.last)
-                ),
-                _ => format!("{header}\n{}\n{}\n", row(&r.initial), row(&r.last)),
-            },
-            Format::Table => table(&ac.name, &cond, &trim, &controls, args, &cfg, &r, &warnings),
-        };
-        let mut so = std::io::stdout().lock();
-        so.write_all(text.as_bytes())
-            .and_then(|_| so.flush())
-            .map_err(|e| CliError::io("writing the summary", e))?;
-        Ok(Outcome::Success)
+        warnings
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn table(
-        name: &str,
-        cond: &TrimCondition,
-        trim: &crate::analysis::trim::TrimResult,
-        c: &crate::physics::aero::Controls,
-        args: &Args,
-        cfg: &SixDofConfig,
-        r: &SixDofResult,
-        warnings: &[String],
-    ) -> String {
+    /// `--format csv`: the history's first and last rows.
+    fn csv(header: &str, f: &Flown) -> Result<String, CliError> {
+        let mut buf = Vec::new();
+        writeln!(buf, "{header}")
+            .and_then(|_| write_row(&mut buf, &f.r.initial, f.earth.as_ref().map(|e| &e.0)))
+            .and_then(|_| write_row(&mut buf, &f.r.last, f.earth.as_ref().map(|e| &e.1)))
+            .map_err(|e| CliError::io("formatting the summary", e))?;
+        Ok(String::from_utf8_lossy(&buf).into_owned())
+    }
+
+    /// The typed report of the run.
+    fn report(args: &Args, su: &Setup, f: &Flown, warnings: Vec<String>) -> OrientReport {
         let d = f64::to_degrees;
-        let mut out = String::new();
-        if let (Some(p), Some(s)) = (&args.control_file, &cfg.schedule) {
+        let (cond, trim, cfg) = (&su.cond, &su.trim, &su.cfg);
+        let earth_model = match su.earth {
+            None => "flat".to_string(),
+            Some(e) => {
+                let name = if e.flattening > 0.0 {
+                    "wgs84"
+                } else {
+                    "sphere"
+                };
+                if e.rotation_rad_s == 0.0 {
+                    format!("{name} (not rotating)")
+                } else {
+                    name.to_string()
+                }
+            }
+        };
+        let wind_rows = su
+            .disturbance
+            .as_ref()
+            .and_then(|d| d.wind.as_ref())
+            .map_or_else(Vec::new, |w| {
+                w.rows()
+                    .iter()
+                    .map(|r| [r.altitude_m, r.speed_m_s, d(r.from_rad)])
+                    .collect()
+            });
+        let mut inputs = SixDofInputs {
+            altitude_m: cond.altitude_m,
+            airspeed_m_s: cond.airspeed_m_s,
+            temperature_offset_k: cond.temperature_offset_k,
+            trim_alpha_deg: d(trim.alpha_rad),
+            trim_theta_deg: d(trim.theta_rad),
+            elevator_deg: 0.0,
+            aileron_deg: 0.0,
+            rudder_deg: 0.0,
+            throttle: 0.0,
+            duration_s: cfg.duration_s,
+            output_dt_s: cfg.output_dt_s,
+            rtol: cfg.tolerances.rtol,
+            atol: cfg.tolerances.atol,
+            trim_elevator_deg: d(trim.controls.elevator_rad),
+            trim_aileron_deg: d(trim.controls.aileron_rad),
+            trim_rudder_deg: d(trim.controls.rudder_rad),
+            trim_throttle: trim.controls.throttle,
+            control_file: args.control_file.as_ref().map(|p| p.display().to_string()),
+            control_rows: cfg.schedule.as_ref().map(|s| s.rows()),
+            controls_mode: if cfg.schedule.is_some() {
+                "schedule (absolute, replaces the trim controls)"
+            } else {
+                "trim plus fixed increments"
+            },
+            earth_model,
+            wind_rows,
+        };
+        inputs.set_controls(&f.r.initial.controls);
+        let earth = f.earth.as_ref().map(|(a, b, n)| (a, b, *n));
+        OrientReport {
+            version: env!("CARGO_PKG_VERSION"),
+            mode: "six-dof",
+            vehicle: Some(su.ac.name.clone()),
+            vehicle_file: args.vehicle.as_ref().map(|p| p.display().to_string()),
+            body: OrientBody::SixDof(Box::new(SixDofReport::new(inputs, &f.r, earth))),
+            warnings,
+        }
+    }
+
+    /// The header of the table summary: the trim and the controls.
+    fn table_head(args: &Args, su: &Setup, f: &Flown) -> String {
+        let d = f64::to_degrees;
+        let (cond, trim) = (&su.cond, &su.trim);
+        let c = &f.r.initial.controls;
+        let name = &su.ac.name;
+        let mut out = format!(
+            "orient --six-dof: {name}\ninitial state: level trim at {} m, {} m/s TAS: alpha {} deg, theta {} deg",
+            num(cond.altitude_m, 9),
+            num(cond.airspeed_m_s, 9),
+            num(d(trim.alpha_rad), 9),
+            num(d(trim.theta_rad), 9),
+        );
+        if let (Some(p), Some(s)) = (&args.control_file, &su.cfg.schedule) {
             let tc = &trim.controls;
             out.push_str(&format!(
-                "orient --six-dof: {name}\ninitial state: level trim at {} m, {} m/s TAS: alpha {} deg, theta {} deg\ntrim controls: elevator {} deg, aileron {} deg, rudder {} deg, throttle {}\ncontrols: schedule `{}` ({} rows, {} phases; absolute values replacing the trim controls)\n\n",
-                num(cond.altitude_m, 9),
-                num(cond.airspeed_m_s, 9),
-                num(d(trim.alpha_rad), 9),
-                num(d(trim.theta_rad), 9),
+                "\ntrim controls: elevator {} deg, aileron {} deg, rudder {} deg, throttle {}\ncontrols: schedule `{}` ({} rows, {} phases; absolute values replacing the trim controls)\n",
                 num(d(tc.elevator_rad), 9),
                 num(d(tc.aileron_rad), 9),
                 num(d(tc.rudder_rad), 9),
                 num(tc.throttle, 9),
                 p.display(),
                 s.rows(),
-                r.phases,
+                f.r.phases,
             ));
         } else {
-            out = format!(
-            "orient --six-dof: {name}\ninitial state: level trim at {} m, {} m/s TAS: alpha {} deg, theta {} deg, throttle {}\ncontrols (trim + increments): elevator {} deg, aileron {} deg, rudder {} deg\n\n",
-            num(cond.altitude_m, 9),
-            num(cond.airspeed_m_s, 9),
-            num(d(trim.alpha_rad), 9),
-            num(d(trim.theta_rad), 9),
-            num(c.throttle, 9),
-            num(d(c.elevator_rad), 9),
-            num(d(c.aileron_rad), 9),
-            num(d(c.rudder_rad), 9),
-        );
+            out.push_str(&format!(
+                ", throttle {}\ncontrols (trim + increments): elevator {} deg, aileron {} deg, rudder {} deg\n",
+                num(c.throttle, 9),
+                num(d(c.elevator_rad), 9),
+                num(d(c.aileron_rad), 9),
+                num(d(c.rudder_rad), 9),
+            ));
         }
+        if let Some(w) = su.disturbance.as_ref().and_then(|d| d.wind.as_ref()) {
+            let (v, from) = w.at(-su.cfg.x0[12]);
+            out.push_str(&format!(
+                "wind: {} rows; at the start {} m/s from {} deg (the trim is relative to the air)\n",
+                w.rows().len(),
+                num(v, 6),
+                num(d(from), 6)
+            ));
+        }
+        out.push('\n');
+        out
+    }
+
+    fn table(args: &Args, su: &Setup, f: &Flown, warnings: &[String]) -> String {
+        let d = f64::to_degrees;
+        let r = &f.r;
+        let mut out = table_head(args, su, f);
         let mut t = Table::new([
             "quantity", "initial", "final", "min", "t_min_s", "max", "t_max_s",
         ])
@@ -1546,15 +1580,16 @@ mod six_dof {
             short(r.last.t_s)
         ));
         let vals = |s: &SixDofSample| {
+            let v = SixDofSampleReport::new(s);
             [
-                d(s.x[3]),
-                d(s.x[4]),
-                d(s.x[5]),
-                d(s.euler_rad.x),
-                d(s.euler_rad.y),
-                d(s.euler_rad.z),
-                s.altitude_m,
-                s.airspeed_m_s,
+                v.p_deg_s,
+                v.q_deg_s,
+                v.r_deg_s,
+                v.phi_deg,
+                v.theta_deg,
+                v.psi_deg,
+                v.alt_m,
+                v.tas_m_s,
             ]
         };
         let (v0, v1) = (vals(&r.initial), vals(&r.last));
@@ -1586,6 +1621,9 @@ mod six_dof {
             ]);
         }
         out.push_str(&t.render());
+        if let Some((a, b, n)) = &f.earth {
+            out.push_str(&earth_table(a, b, *n));
+        }
         let mut s = Table::new(["quantity", "value"]).with_title("\nSolver (Dormand–Prince 5(4))");
         s.push(["accepted_steps".to_string(), r.stats.accepted.to_string()]);
         s.push(["rejected_steps".to_string(), r.stats.rejected.to_string()]);
@@ -1601,63 +1639,35 @@ mod six_dof {
         out
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn json(
-        name: &str,
-        cond: &TrimCondition,
-        trim: &crate::analysis::trim::TrimResult,
-        c: &crate::physics::aero::Controls,
-        cfg: &SixDofConfig,
-        args: &Args,
-        r: &SixDofResult,
-        warnings: &[String],
-    ) -> String {
-        let d = f64::to_degrees;
-        let smp = |s: &SixDofSample| {
-            serde_json::json!({
-                "t_s": s.t_s,
-                "p_deg_s": d(s.x[3]), "q_deg_s": d(s.x[4]), "r_deg_s": d(s.x[5]),
-                "phi_deg": d(s.euler_rad.x), "theta_deg": d(s.euler_rad.y), "psi_deg": d(s.euler_rad.z),
-                "u_m_s": s.x[0], "v_m_s": s.x[1], "w_m_s": s.x[2],
-                "north_m": s.x[10], "east_m": s.x[11], "alt_m": s.altitude_m,
-                "tas_m_s": s.airspeed_m_s, "alpha_deg": d(s.alpha_rad), "beta_deg": d(s.beta_rad),
-                "l_n_m": s.moment_body_n_m.x, "m_n_m": s.moment_body_n_m.y, "n_n_m": s.moment_body_n_m.z,
-                "elevator_deg": d(s.controls.elevator_rad), "aileron_deg": d(s.controls.aileron_rad),
-                "rudder_deg": d(s.controls.rudder_rad), "throttle": s.controls.throttle,
-            })
-        };
-        let v = serde_json::json!({
-            "version": env!("CARGO_PKG_VERSION"),
-            "command": "orient",
-            "mode": "six-dof",
-            "vehicle": name,
-            "inputs": {
-                "altitude_m": cond.altitude_m, "airspeed_m_s": cond.airspeed_m_s,
-                "temperature_offset_k": cond.temperature_offset_k,
-                "trim_alpha_deg": d(trim.alpha_rad), "trim_theta_deg": d(trim.theta_rad),
-                "elevator_deg": d(c.elevator_rad), "aileron_deg": d(c.aileron_rad),
-                "rudder_deg": d(c.rudder_rad), "throttle": c.throttle,
-                "duration_s": cfg.duration_s, "output_dt_s": cfg.output_dt_s,
-                "rtol": cfg.tolerances.rtol, "atol": cfg.tolerances.atol,
-                "trim_elevator_deg": d(trim.controls.elevator_rad),
-                "trim_aileron_deg": d(trim.controls.aileron_rad),
-                "trim_rudder_deg": d(trim.controls.rudder_rad),
-                "trim_throttle": trim.controls.throttle,
-                "control_file": args.control_file.as_ref().map(|p| p.display().to_string()),
-                "control_rows": cfg.schedule.as_ref().map(|s| s.rows()),
-                "controls_mode": if cfg.schedule.is_some() { "schedule (absolute, replaces the trim controls)" } else { "trim plus fixed increments" },
-            },
-            "initial": smp(&r.initial),
-            "final": smp(&r.last),
-            "ground_contact_s": r.ground_contact_s,
-            "solver": {"accepted_steps": r.stats.accepted, "rejected_steps": r.stats.rejected,
-                       "rhs_evaluations": r.stats.rhs_evals, "output_samples": r.samples,
-                       "phases": r.phases},
-            "warnings": warnings,
-        });
-        let mut s = serde_json::to_string_pretty(&v).unwrap_or_else(|_| "{}".into());
-        s.push('\n');
-        s
+    /// The round-Earth start and end: geodetic position, Earth-relative velocity in local
+    /// NED, Euler angles relative to local NED, inertial rates, air data.
+    fn earth_table(a: &EarthSample, b: &EarthSample, trim_iterations: usize) -> String {
+        let (a, b) = (EarthSampleReport::new(a), EarthSampleReport::new(b));
+        let mut t = Table::new(["quantity", "initial", "final"]).with_title(format!(
+            "\nRound Earth (geodetic; velocity and Euler angles relative to the local NED frame; trimmed on the rotating Earth in {trim_iterations} Newton iterations)"
+        ));
+        let rows: [(&str, fn(&EarthSampleReport) -> f64, usize); 16] = [
+            ("latitude_deg", |s| s.latitude_deg, 10),
+            ("longitude_deg", |s| s.longitude_deg, 10),
+            ("altitude_m", |s| s.altitude_m, 9),
+            ("v_north_m_s", |s| s.v_north_m_s, 9),
+            ("v_east_m_s", |s| s.v_east_m_s, 9),
+            ("v_down_m_s", |s| s.v_down_m_s, 9),
+            ("phi_ned_deg", |s| s.phi_deg, 9),
+            ("theta_ned_deg", |s| s.theta_deg, 9),
+            ("psi_ned_deg", |s| s.psi_deg, 9),
+            ("q_inertial_deg_s", |s| s.q_inertial_deg_s, 9),
+            ("tas_m_s", |s| s.tas_m_s, 9),
+            ("mach", |s| s.mach, 9),
+            ("dynamic_pressure_pa", |s| s.dynamic_pressure_pa, 9),
+            ("density_kg_m3", |s| s.density_kg_m3, 9),
+            ("alpha_deg", |s| s.alpha_deg, 9),
+            ("beta_deg", |s| s.beta_deg, 9),
+        ];
+        for (name, f, sig) in rows {
+            t.push([name.to_string(), num(f(&a), sig), num(f(&b), sig)]);
+        }
+        t.render()
     }
 }
 

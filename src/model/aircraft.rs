@@ -14,6 +14,9 @@ pub struct Aircraft {
     pub reference: Reference,
     pub mass: MassProperties,
     pub condition: Condition,
+    /// The steady wind of `[condition] wind` (calm when not given): what
+    /// `orient --six-dof` flies in unless `--wind` replaces it.
+    pub wind: crate::physics::wind::WindProfile,
     pub aero: AeroModel,
     pub propulsion: Propulsion,
     pub limits: Limits,

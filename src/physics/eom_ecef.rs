@@ -274,8 +274,16 @@ impl EcefEom {
 
     /// The attitude of state y relative to local NED, as a DCM (body from NED).
     pub fn c_body_from_ned(&self, y: &EcefState) -> Matrix3<f64> {
+        self.local_attitude(y).0
+    }
+
+    /// The attitude of state y relative to local NED (body from NED) and the geodetic
+    /// position it is relative to.
+    pub fn local_attitude(&self, y: &EcefState) -> (Matrix3<f64>, Geodetic) {
         let g = self.earth.geodetic_from_ecef(&v3(y, R));
-        dcm_body_from_ned(&quat(y)) * c_ned_from_ecef(g.latitude_rad, g.longitude_rad).transpose()
+        let c = dcm_body_from_ned(&quat(y))
+            * c_ned_from_ecef(g.latitude_rad, g.longitude_rad).transpose();
+        (c, g)
     }
 }
 

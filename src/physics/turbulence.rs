@@ -56,6 +56,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
+use crate::physics::wind::WindProfile;
 use crate::units::{FT_M, KT_M_S};
 
 /// The spectral form of continuous turbulence.
@@ -647,21 +648,30 @@ pub struct AirDisturbance {
     pub rates_body_rad_s: Vector3<f64>,
 }
 
-/// Continuous turbulence and/or a discrete gust for a flight.
+/// The air's motion over a flight: a steady wind profile (`physics::wind`), continuous
+/// turbulence and/or a discrete gust, superposed.
 #[derive(Clone, Debug, Default)]
 pub struct Disturbance {
+    /// Steady wind against altitude (horizontal, NED); its shear's rotation of the air is
+    /// not modelled (the air's rates come from the turbulence only).
+    pub wind: Option<WindProfile>,
     pub turbulence: Option<TurbulenceField>,
     pub gust: Option<DiscreteGust>,
 }
 
 impl Disturbance {
-    /// The air's motion at time t for a body whose attitude is `c_body_from_ned`.
-    pub fn at(&self, t_s: f64, c_body_from_ned: &Matrix3<f64>) -> AirDisturbance {
+    /// The air's motion at time t and altitude `altitude_m` (the wind profile's reference:
+    /// above sea level, which is the ground of a flight) for a body whose attitude is
+    /// `c_body_from_ned`: V_air,body = C_bn w_NED(h) + turbulence + gust.
+    pub fn at(&self, t_s: f64, altitude_m: f64, c_body_from_ned: &Matrix3<f64>) -> AirDisturbance {
         let mut d = AirDisturbance::default();
+        if let Some(w) = &self.wind {
+            d.velocity_body_m_s = c_body_from_ned * w.wind_ned_m_s(altitude_m);
+        }
         if let Some(f) = &self.turbulence {
             let s = f.at(t_s);
             let lin = Vector3::new(s[0], s[1], s[2]);
-            d.velocity_body_m_s = match f.spec.axes {
+            d.velocity_body_m_s += match f.spec.axes {
                 TurbulenceAxes::Body => lin,
                 TurbulenceAxes::Level { heading_rad } => {
                     let (sp, cp) = heading_rad.sin_cos();
@@ -678,7 +688,9 @@ impl Disturbance {
         d
     }
     pub fn is_empty(&self) -> bool {
-        self.turbulence.is_none() && self.gust.is_none()
+        self.wind.as_ref().is_none_or(WindProfile::is_calm)
+            && self.turbulence.is_none()
+            && self.gust.is_none()
     }
 
     /// The times in (0, duration) where the air's motion is not smooth: the record's
@@ -861,10 +873,11 @@ mod tests {
         assert_eq!(g.velocity_m_s(3.0), 10.0);
         assert_eq!(g.velocity_m_s(30.0), 10.0);
         let d = Disturbance {
+            wind: None,
             turbulence: None,
             gust: Some(g),
         };
-        let a = d.at(2.0, &Matrix3::identity());
+        let a = d.at(2.0, 0.0, &Matrix3::identity());
         assert_relative_eq!(
             a.velocity_body_m_s,
             Vector3::new(0.0, 0.0, 5.0),
@@ -887,17 +900,53 @@ mod tests {
         let f = TurbulenceField::generate(&sp, 1.0).unwrap();
         let s = f.at(0.0);
         let d = Disturbance {
+            wind: None,
             turbulence: Some(f),
             gust: None,
         };
         let c_bn = crate::physics::rigid_body::dcm_body_from_ned(
             &crate::physics::rigid_body::quat_from_euler321(0.0, 0.0, std::f64::consts::FRAC_PI_2),
         );
-        let a = d.at(0.0, &c_bn);
+        let a = d.at(0.0, 0.0, &c_bn);
         assert_relative_eq!(
             a.velocity_body_m_s,
             Vector3::new(s[0], s[1], s[2]),
             epsilon = 1e-12
         );
+    }
+
+    /// A wind from the west (270°) at 10 m/s blows east: a body heading east sees it from
+    /// behind (−u of the air-relative velocity, so the wind's body velocity is +x), one
+    /// heading north has it blowing towards its right wing (+y).
+    #[test]
+    fn steady_wind_in_body_axes() {
+        use crate::physics::rigid_body::dcm_body_from_ned;
+        use crate::physics::rigid_body::quat_from_euler321;
+        let d = Disturbance {
+            wind: Some(WindProfile::constant(10.0, 270f64.to_radians())),
+            turbulence: None,
+            gust: None,
+        };
+        assert!(!d.is_empty());
+        let east = dcm_body_from_ned(&quat_from_euler321(0.0, 0.0, std::f64::consts::FRAC_PI_2));
+        let a = d.at(0.0, 500.0, &east);
+        assert_relative_eq!(
+            a.velocity_body_m_s,
+            Vector3::new(10.0, 0.0, 0.0),
+            epsilon = 1e-12
+        );
+        let north = Matrix3::identity();
+        let a = d.at(0.0, 500.0, &north);
+        assert_relative_eq!(
+            a.velocity_body_m_s,
+            Vector3::new(0.0, 10.0, 0.0),
+            epsilon = 1e-12
+        );
+        assert_eq!(a.rates_body_rad_s, Vector3::zeros());
+        let calm = Disturbance {
+            wind: Some(WindProfile::calm()),
+            ..Disturbance::default()
+        };
+        assert!(calm.is_empty());
     }
 }

@@ -4,7 +4,9 @@
 //! **from**, clockwise from north — as meteorologists and soundings write it), with the
 //! altitudes strictly increasing. Between two rows the speed and the direction are each
 //! linear in altitude, the direction turning the shorter way round (350° → 10° passes
-//! through north; exactly opposite directions turn clockwise). Below the first row and above
+//! through north; exactly opposite directions turn clockwise; a calm row — speed 0 — takes
+//! the direction of the other end of each of its segments, so that a shear through calm is
+//! linear in each component). Below the first row and above
 //! the last the wind is held at that row's value ([`WindProfile::covers`] tells a caller
 //! when it is outside, so that it can say so). The constant wind is the one-row profile.
 //!
@@ -211,13 +213,20 @@ impl WindProfile {
         };
         let (a, b) = (&rows[k], &rows[(k + 1).min(n - 1)]);
         let w = (altitude_m - a.altitude_m) / (b.altitude_m - a.altitude_m);
-        let mut turn = wrap(b.from_rad - a.from_rad);
+        // A calm row has no direction: the segment keeps its other end's direction, so
+        // that a wind through calm (a shear reversing its sign) is linear in each component.
+        let (a_from, b_from) = match (a.speed_m_s == 0.0, b.speed_m_s == 0.0) {
+            (true, false) => (b.from_rad, b.from_rad),
+            (false, true) => (a.from_rad, a.from_rad),
+            _ => (a.from_rad, b.from_rad),
+        };
+        let mut turn = wrap(b_from - a_from);
         if turn > PI {
             turn -= TAU;
         }
         (
             a.speed_m_s + w * (b.speed_m_s - a.speed_m_s),
-            wrap(a.from_rad + w * turn),
+            wrap(a_from + w * turn),
         )
     }
 
@@ -357,5 +366,44 @@ mod tests {
         assert!((p.at(4250.0).0 - 42.5).abs() < 1e-12);
         assert_eq!(p.at(0.0).0, 0.0);
         assert_eq!(p.at(9900.0).0, 99.0);
+    }
+
+    /// A linear shear through calm — NESC check-case 8's east wind, −20 ft/s at 0 ft to
+    /// +70 ft/s at 30,000 ft — is the three rows (0, 20 from the east), (h₀, calm),
+    /// (30,000 ft, 70 from the west), and is linear in its east component everywhere.
+    #[test]
+    fn shear_through_calm_is_linear_per_component() {
+        let ft = crate::units::FT_M;
+        let h0 = 20.0 / 90.0 * 30_000.0 * ft;
+        let p = WindProfile::new(
+            vec![
+                WindRow {
+                    altitude_m: 0.0,
+                    speed_m_s: 20.0 * ft,
+                    from_rad: deg(90.0),
+                },
+                WindRow {
+                    altitude_m: h0,
+                    speed_m_s: 0.0,
+                    from_rad: 0.0,
+                },
+                WindRow {
+                    altitude_m: 30_000.0 * ft,
+                    speed_m_s: 70.0 * ft,
+                    from_rad: deg(270.0),
+                },
+            ],
+            AltitudeReference::SeaLevel,
+        )
+        .unwrap();
+        for k in 0..=30 {
+            let h_ft = 1000.0 * k as f64;
+            let e = p.wind_ned_m_s(h_ft * ft);
+            let want = (-20.0 + 90.0 * h_ft / 30_000.0) * ft;
+            assert!(
+                (e.y - want).abs() < 1e-12 && e.x.abs() < 1e-12,
+                "{h_ft} ft: {e}"
+            );
+        }
     }
 }

@@ -98,7 +98,10 @@ pub struct Context {
     nesc: OnceCell<Result<Vec<orient::Sample>, String>>,
     /// The round-Earth NESC runs (`round_earth`), one per check-case.
     pub(super) nesc_earth:
-        [OnceCell<Result<Vec<crate::analysis::round_earth::EarthSample>, String>>; 7],
+        [OnceCell<Result<Vec<crate::analysis::round_earth::EarthSample>, String>>; 9],
+    /// The F-16 flights of NESC cases 11 and 12 (`round_earth`).
+    pub(super) nesc_f16:
+        [OnceCell<Result<Vec<crate::analysis::round_earth::EarthSample>, String>>; 2],
     /// The Coriolis drop: (east deflection m, fall time s).
     pub(super) coriolis: OnceCell<Result<(f64, f64), String>>,
     b747: OnceCell<Result<(Cplx, Cplx), String>>,
@@ -421,7 +424,7 @@ fn anderson_thrust_required_min(_: &Context, r: &CaseReference) -> Result<Vec<Sa
 // The NESC F-16 (aircraft/f16_nesc.toml, the DAVE-ML package of NASA/TM-2015-218675),
 // trimmed wings-level on the flat Earth with g0 by the `trim` command's solver.
 
-fn f16(ctx: &Context) -> Result<&Aircraft, String> {
+pub(super) fn f16(ctx: &Context) -> Result<&Aircraft, String> {
     shared(&ctx.f16, || {
         match vehicle(F16_TOML, "aircraft/f16_nesc.toml", F16_FILES)? {
             Vehicle::Aircraft(a) => Ok(*a),
@@ -446,7 +449,7 @@ fn f16_trim(ac: &Aircraft, h_ft: f64, v_ft_s: f64, cg_x_ft: f64) -> Result<TrimR
 }
 
 /// NESC case 11: 10,013 ft, 400√2 ft/s (335.15 KTAS); case 12: 30,013 ft, 2000 ft/s.
-fn f16_case(ctx: &Context, case: u8) -> Result<&TrimResult, String> {
+pub(super) fn f16_case(ctx: &Context, case: u8) -> Result<&TrimResult, String> {
     let (cell, h, v) = match case {
         11 => (&ctx.f16_case11, 10_013.0, 400.0 * std::f64::consts::SQRT_2),
         _ => (&ctx.f16_case12, 30_013.0, 2000.0),

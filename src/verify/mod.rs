@@ -210,9 +210,10 @@ pub fn all_cases() -> &'static [Case] {
             .iter()
             .rposition(|c| c.id.starts_with("nesc02."))
             .map_or(0, |i| i + 1);
-        let mut v = Vec::with_capacity(base.len() + 57);
+        let mut v = Vec::with_capacity(base.len() + 87);
         v.extend_from_slice(&base[..after]);
         v.extend_from_slice(&round_earth::NESC_CASE_LIST);
+        v.extend_from_slice(&round_earth::F16_CASE_LIST);
         v.extend_from_slice(&round_earth::CORIOLIS_CASES);
         v.extend_from_slice(&base[after..]);
         v

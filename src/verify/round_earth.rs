@@ -1,5 +1,7 @@
-//! Round-Earth verification cases: NASA NESC atmospheric check-cases 1, 3, 4, 5, 6, 9 and
-//! 10 (NASA/TM-2015-218675), and the Coriolis deflection of a vacuum drop.
+//! Round-Earth verification cases: NASA NESC atmospheric check-cases 1, 3–10 (spheres,
+//! bricks, cannonballs; 7 and 8 in a steady wind and a linear wind shear) and 11–12 (the F-16
+//! trimmed on the round Earth and flown 180 s) of NASA/TM-2015-218675, and the Coriolis
+//! deflection of a vacuum drop.
 //!
 //! **NESC cases.** Each vehicle (`tests/fixtures/nesc/*.toml`) is flown by the round-Earth
 //! 6-DOF (`analysis::round_earth`) from the case's initial state for 30 s, and every 1 s
@@ -22,13 +24,17 @@
 
 use super::cases::{shared, vehicle, Context};
 use super::{Case, CaseReference, Sample, Shape};
-use crate::analysis::round_earth::{earth_eom, simulate_earth, EarthFlightConfig, EarthSample};
+use crate::analysis::round_earth::{
+    earth_eom, simulate_earth, trim_earth, EarthFlightConfig, EarthSample, EarthTrimRequest,
+};
 use crate::integrate::Tolerances;
 use crate::model::Vehicle;
 use crate::physics::aero::Controls;
 use crate::physics::earth::{Earth, Geodetic};
 use crate::physics::eom::Eom;
 use crate::physics::eom_ecef::{EcefInitial, RateFrame};
+use crate::physics::turbulence::Disturbance;
+use crate::physics::wind::{AltitudeReference, WindProfile, WindRow};
 use crate::units::{FT_M, LBF_N, SLUG_KG};
 use nalgebra::Vector3;
 
@@ -48,6 +54,9 @@ struct NescCase {
     rates_deg_s: [f64; 3],
     rates_relative_to: RateFrame,
     altitude_ft: f64,
+    /// Steady wind rows (altitude ft MSL, speed ft/s, direction it blows from deg); empty:
+    /// still air.
+    wind: &'static [[f64; 3]],
     samples_csv: &'static str,
 }
 
@@ -69,9 +78,32 @@ const fn dropped(
         rates_deg_s,
         rates_relative_to: RateFrame::Inertial,
         altitude_ft: 30_000.0,
+        wind: &[],
         samples_csv,
     }
 }
+
+/// Cases 7–8: case 6 (the sphere dropped on WGS-84) in a steady wind.
+const fn in_wind(number: u8, wind: &'static [[f64; 3]], samples_csv: &'static str) -> NescCase {
+    NescCase {
+        wind,
+        ..dropped(number, SPHERE, Earth::WGS84, [0.0; 3], samples_csv)
+    }
+}
+
+/// Case 7's wind: 20 ft/s from due west at every altitude (NESC check-case table, as the
+/// Atmos_07 files show it: Mach 0.0201 = 20 ft/s over a = 994.854 ft/s at t = 0).
+const WIND_07: &[[f64; 3]] = &[[0.0, 20.0, 270.0]];
+
+/// Case 8's wind: an east component linear in altitude, −20 ft/s at 0 ft to +70 ft/s at
+/// 30,000 ft (the shear of nasa/simupy-flight's case 8; the Atmos_08 files agree: Mach
+/// 0.07036 = 70 ft/s at t = 0), as the profile (0 ft, 20 ft/s from the east), calm at
+/// 20/90 × 30,000 ft, (30,000 ft, 70 ft/s from the west): linear per component between rows.
+const WIND_08: &[[f64; 3]] = &[
+    [0.0, 20.0, 90.0],
+    [20.0 / 90.0 * 30_000.0, 0.0, 270.0],
+    [30_000.0, 70.0, 270.0],
+];
 
 /// Cases 9–10: the sphere shot from (0°, 0°, 0 ft) on WGS-84, at rest in attitude relative
 /// to the Earth, pointing along its horizontal velocity.
@@ -90,6 +122,7 @@ const fn cannonball(
         rates_deg_s: [0.0; 3],
         rates_relative_to: RateFrame::Earth,
         altitude_ft: 0.0,
+        wind: &[],
         samples_csv,
     }
 }
@@ -97,8 +130,8 @@ const fn cannonball(
 const SPHERE: (&str, &str) = (SPHERE_TOML, "nesc/sphere.toml");
 const TUMBLE_DEG_S: [f64; 3] = [10.0, 20.0, 30.0];
 
-/// The seven cases, in the order of `Context::nesc_earth`.
-static NESC_CASES: [NescCase; 7] = [
+/// The nine sphere and brick cases, in the order of `Context::nesc_earth`.
+static NESC_CASES: [NescCase; 9] = [
     dropped(
         1,
         (SPHERE_DRAGLESS_TOML, "nesc/sphere_dragless.toml"),
@@ -133,6 +166,16 @@ static NESC_CASES: [NescCase; 7] = [
         Earth::WGS84,
         [0.0; 3],
         include_str!("../../tests/fixtures/nesc/atmos_06_samples.csv"),
+    ),
+    in_wind(
+        7,
+        WIND_07,
+        include_str!("../../tests/fixtures/nesc/atmos_07_samples.csv"),
+    ),
+    in_wind(
+        8,
+        WIND_08,
+        include_str!("../../tests/fixtures/nesc/atmos_08_samples.csv"),
     ),
     cannonball(
         9,
@@ -174,6 +217,24 @@ fn earth_vehicle(
     earth_eom(&eom, earth).map_err(|e| e.to_string())
 }
 
+/// A case's wind rows (ft, ft/s, deg) as a profile above sea level; `None` for still air.
+fn nesc_wind(rows: &[[f64; 3]]) -> Result<Option<WindProfile>, String> {
+    if rows.is_empty() {
+        return Ok(None);
+    }
+    let rows = rows
+        .iter()
+        .map(|r| WindRow {
+            altitude_m: r[0] * FT_M,
+            speed_m_s: r[1] * FT_M,
+            from_rad: r[2].to_radians(),
+        })
+        .collect();
+    WindProfile::new(rows, AltitudeReference::SeaLevel)
+        .map(Some)
+        .map_err(|e| e.to_string())
+}
+
 /// Fly case `k` of [`NESC_CASES`] (once per context): samples every 1 s, 0–30 s.
 fn nesc_run(ctx: &Context, k: usize) -> Result<&Vec<EarthSample>, String> {
     shared(&ctx.nesc_earth[k], || {
@@ -197,7 +258,10 @@ fn nesc_run(ctx: &Context, k: usize) -> Result<&Vec<EarthSample>, String> {
             duration_s: NESC_DURATION_S,
             output_dt_s: 1.0,
             tolerances: nesc_tolerances(),
-            disturbance: None,
+            disturbance: nesc_wind(c.wind)?.map(|w| Disturbance {
+                wind: Some(w),
+                ..Default::default()
+            }),
         };
         let mut out = Vec::with_capacity(31);
         let r = simulate_earth(&eom, &cfg, &mut |s| out.push(*s)).map_err(|e| e.to_string())?;
@@ -374,10 +438,20 @@ fn parse_samples(text: &str, name: &str) -> Result<(Vec<String>, Vec<Row>), Stri
 /// Our samples of quantity `qty` in case `case` against the NASA tools' spread.
 fn nesc_compare(ctx: &Context, case: usize, qty: usize) -> Result<Vec<Sample>, String> {
     let c = &NESC_CASES[case];
+    compare(nesc_run(ctx, case)?, c.number, c.samples_csv, qty)
+}
+
+/// Our samples `ours` of quantity `qty` against the spread of the NASA tools of check-case
+/// `number` (`samples_csv`) at the same times.
+fn compare(
+    ours: &[EarthSample],
+    number: u8,
+    samples_csv: &str,
+    qty: usize,
+) -> Result<Vec<Sample>, String> {
     let q = &QUANTITIES[qty];
-    let ours = nesc_run(ctx, case)?;
-    let name = format!("atmos_{:02}_samples.csv", c.number);
-    let (columns, rows) = parse_samples(c.samples_csv, &name)?;
+    let name = format!("atmos_{number:02}_samples.csv");
+    let (columns, rows) = parse_samples(samples_csv, &name)?;
     let col: Vec<usize> = q
         .columns
         .iter()
@@ -423,7 +497,7 @@ fn nesc_compare(ctx: &Context, case: usize, qty: usize) -> Result<Vec<Sample>, S
         }
     }
     if out.is_empty() {
-        return Err(format!("case {}: no tool prints {}", c.number, q.name));
+        return Err(format!("case {number}: no two tools print {}", q.name));
     }
     Ok(out)
 }
@@ -436,7 +510,7 @@ fn nesc_quantity<const CASE: usize, const QTY: usize>(
 }
 
 pub(super) const NESC_GROUP: &str =
-    "NESC check-cases 1, 3–6, 9, 10: round-Earth 6-DOF against the NASA tools' spread";
+    "NESC check-cases 1, 3–10: round-Earth 6-DOF against the NASA tools' spread";
 
 macro_rules! nesc_quantities {
     ($($num:literal => $k:literal),* $(,)?) => {
@@ -473,9 +547,155 @@ macro_rules! nesc_case {
 }
 
 /// The NESC round-Earth cases, 8 quantities per check-case.
-pub(super) static NESC_CASE_LIST: [Case; 56] = nesc_quantities!(
-    "01" => 0, "03" => 1, "04" => 2, "05" => 3, "06" => 4, "09" => 5, "10" => 6,
+pub(super) static NESC_CASE_LIST: [Case; 72] = nesc_quantities!(
+    "01" => 0, "03" => 1, "04" => 2, "05" => 3, "06" => 4, "07" => 5, "08" => 6, "09" => 7,
+    "10" => 8,
 );
+
+// ---------------------------------------------------------------------------------------
+// NESC cases 11 and 12: the F-16 (aircraft/f16_nesc.toml, model = "tables" from the NESC
+// DAVE-ML package) trimmed wings-level on the rotating WGS-84 Earth at the case's start —
+// 36.019167° N, 75.674444° W (the tools' first rows), a 45° true heading, 10,013 ft and
+// 400√2 ft/s (case 11) or 30,013 ft and 2000 ft/s (case 12) — and flown 180 s with the
+// trim controls held, compared every 5 s with sim_02 and sim_04 (the two tools whose files
+// cover 180 s: tests/fixtures/nesc/atmos_11_samples.csv, atmos_12_samples.csv).
+
+/// (check-case, samples) of the two F-16 flights, in the order of `Context::nesc_f16`.
+const F16_CASES: [(u8, &str); 2] = [
+    (
+        11,
+        include_str!("../../tests/fixtures/nesc/atmos_11_samples.csv"),
+    ),
+    (
+        12,
+        include_str!("../../tests/fixtures/nesc/atmos_12_samples.csv"),
+    ),
+];
+
+/// Start of both F-16 cases: geodetic latitude and longitude, deg, true heading, deg.
+const F16_START_DEG: [f64; 3] = [36.019_166_666_7, -75.674_444_444_4, 45.0];
+
+/// Duration of the F-16 flights, s.
+pub(super) const F16_DURATION_S: f64 = 180.0;
+
+/// The F-16 of case 11 or 12 trimmed on the round, rotating Earth (from the flat-Earth trim
+/// of the `f16.*` cases), ready to fly.
+pub(super) fn f16_trimmed(
+    ctx: &Context,
+    k: usize,
+) -> Result<
+    (
+        crate::physics::eom_ecef::EcefEom,
+        crate::analysis::round_earth::EarthTrim,
+    ),
+    String,
+> {
+    let (number, _) = F16_CASES[k];
+    let (h_ft, v_ft_s) = if number == 11 {
+        (10_013.0, 400.0 * std::f64::consts::SQRT_2)
+    } else {
+        (30_013.0, 2000.0)
+    };
+    let ac = super::cases::f16(ctx)?;
+    let flat = super::cases::f16_case(ctx, number)?;
+    let eom = Eom::new(ac).map_err(|e| e.to_string())?;
+    let eom = earth_eom(&eom, Earth::WGS84).map_err(|e| e.to_string())?;
+    let req = EarthTrimRequest {
+        position: Geodetic {
+            latitude_rad: F16_START_DEG[0].to_radians(),
+            longitude_rad: F16_START_DEG[1].to_radians(),
+            altitude_m: h_ft * FT_M,
+        },
+        airspeed_m_s: v_ft_s * FT_M,
+        heading_rad: F16_START_DEG[2].to_radians(),
+        guess_alpha_rad: flat.alpha_rad,
+        guess_controls: flat.controls,
+        temperature_offset_k: 0.0,
+        disturbance: None,
+        follow_local_level: false,
+    };
+    let trim = trim_earth(&eom, &req).map_err(|e| e.to_string())?;
+    Ok((eom, trim))
+}
+
+/// Fly F-16 case `k` of [`F16_CASES`] (once per context): samples every 5 s, 0–180 s.
+fn f16_run(ctx: &Context, k: usize) -> Result<&Vec<EarthSample>, String> {
+    shared(&ctx.nesc_f16[k], || {
+        let (eom, trim) = f16_trimmed(ctx, k)?;
+        let cfg = EarthFlightConfig {
+            initial: trim.initial,
+            controls: trim.controls,
+            schedule: None,
+            temperature_offset_k: 0.0,
+            duration_s: F16_DURATION_S,
+            output_dt_s: 5.0,
+            // rtol 1e-10 holds 180 s of the trimmed flight to ~1e-5 ft (halving it changes
+            // no compared digit), far below the tools' spread
+            tolerances: Tolerances {
+                rtol: 1e-10,
+                atol: 1e-10,
+                ..Default::default()
+            },
+            disturbance: None,
+        };
+        let mut out = Vec::with_capacity(37);
+        let r = simulate_earth(&eom, &cfg, &mut |s| out.push(*s)).map_err(|e| e.to_string())?;
+        if let Some(t) = r.ground_contact_s {
+            return Err(format!(
+                "NESC case {}: ground contact at t = {t} s",
+                F16_CASES[k].0
+            ));
+        }
+        Ok(out)
+    })
+}
+
+fn f16_quantity<const CASE: usize, const QTY: usize>(
+    ctx: &Context,
+    _: &CaseReference,
+) -> Result<Vec<Sample>, String> {
+    let (number, csv) = F16_CASES[CASE];
+    compare(f16_run(ctx, CASE)?, number, csv, QTY)
+}
+
+pub(super) const F16_GROUP: &str =
+    "NESC check-cases 11, 12: F-16 (DAVE-ML tables) trimmed on the round Earth, 180 s, against the NASA tools' spread";
+
+macro_rules! f16_quantities {
+    ($($num:literal => $k:literal),* $(,)?) => {
+        [$(
+            f16_case!($num, $k, 0, "latlon"),
+            f16_case!($num, $k, 1, "altitude"),
+            f16_case!($num, $k, 2, "velocity"),
+            f16_case!($num, $k, 3, "euler"),
+            f16_case!($num, $k, 4, "rates"),
+            f16_case!($num, $k, 5, "mach"),
+            f16_case!($num, $k, 7, "density"),
+        )*]
+    };
+}
+
+macro_rules! f16_case {
+    ($num:literal, $k:literal, $q:literal, $id:literal) => {
+        Case {
+            id: concat!("nesc", $num, ".", $id),
+            group: F16_GROUP,
+            quantity: QUANTITIES[$q].name,
+            unit: QUANTITIES[$q].unit,
+            shape: Shape::Data(concat!(
+                "NESC Atmos_",
+                $num,
+                " sim_02 and sim_04 every 5 s, 0–180 s (tests/fixtures/nesc/atmos_",
+                $num,
+                "_samples.csv)"
+            )),
+            compute: f16_quantity::<$k, $q>,
+        }
+    };
+}
+
+/// The F-16 cases, 7 quantities each (dynamic pressure: only sim_04 prints it).
+pub(super) static F16_CASE_LIST: [Case; 14] = f16_quantities!("11" => 0, "12" => 1);
 
 // ---------------------------------------------------------------------------------------
 // Coriolis: a vacuum drop from 30,000 ft at the equator.
@@ -580,5 +800,21 @@ mod tests {
             assert!(tools.len() >= 3, "case {}: {tools:?}", c.number);
             assert_eq!(rows.len(), 31 * tools.len());
         }
+        for (_, csv) in F16_CASES {
+            let (_, rows) = parse_samples(csv, "x").unwrap();
+            assert_eq!(rows.len(), 2 * 37, "sim_02 and sim_04, every 5 s to 180 s");
+        }
+    }
+
+    /// Case 8's profile is the linear east shear −20 + 90 h/30,000 ft/s of its comment.
+    #[test]
+    fn case_8_wind_is_the_linear_shear() {
+        let p = nesc_wind(WIND_08).unwrap().unwrap();
+        for h_ft in [0.0, 3000.0, 6666.0, 6667.0, 15_000.0, 29_999.0] {
+            let e = p.wind_ned_m_s(h_ft * FT_M).y / FT_M;
+            let want = -20.0 + 90.0 * h_ft / 30_000.0;
+            assert!((e - want).abs() < 1e-9, "{h_ft} ft: {e} vs {want}");
+        }
+        assert!(nesc_wind(&[]).unwrap().is_none());
     }
 }

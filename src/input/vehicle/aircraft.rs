@@ -33,7 +33,12 @@ pub(crate) fn aircraft(root: &Table, name: String, description: Option<String>) 
     let reference = reference(&root.req_table("reference")?)?;
     let mass_t = root.req_table("mass")?;
     let mass = mass_properties(&mass_t, true)?;
-    let condition = condition(&root.req_table("condition")?)?;
+    let condition_t = root.req_table("condition")?;
+    let condition = condition(&condition_t)?;
+    let wind = match condition_t.get("wind") {
+        None => crate::physics::wind::WindProfile::calm(),
+        Some(v) => super::rocket::wind_value(&v)?,
+    };
     let aero_t = root.req_table("aero")?;
     aero_t.check_keys(&["model"])?;
     let model_v = aero_t.req("model", "\"surfaces\"")?;
@@ -128,6 +133,7 @@ pub(crate) fn aircraft(root: &Table, name: String, description: Option<String>) 
         reference,
         mass,
         condition,
+        wind,
         aero,
         propulsion,
         limits,
@@ -292,6 +298,7 @@ fn condition(t: &Table) -> Res<Condition> {
         "latitude",
         "longitude",
         "heading",
+        "wind",
     ])?;
     let av = t.req("altitude", "\"3000 m\"")?;
     let altitude_m = bounded(

@@ -1019,15 +1019,7 @@ fn launch(t: &Table) -> Res<Launch> {
     };
     let wind = match t.get("wind") {
         None => WindProfile::calm(),
-        Some(v) => match v.v {
-            toml::de::DeValue::Table(_) => wind_profile(&v.table()?)?,
-            _ => {
-                let a = v.array_n(2, "speed and the direction it blows from")?;
-                let s = wind_speed(&a[0], a[0].quantity(Dim::VELOCITY)?, 20.0)?;
-                let d = wind_direction(&a[1], a[1].quantity(Dim::ANGLE)?)?;
-                WindProfile::constant(s, d)
-            }
-        },
+        Some(v) => wind_value(&v)?,
     };
     let mut pitch_program = Vec::new();
     if let Some(v) = t.get("pitch_program") {
@@ -1111,6 +1103,20 @@ fn dispersion(t: &Table, wind: &WindProfile) -> Res<Dispersion> {
         wind_scale: out[7],
         wind_direction_offset_rad: out[8],
     })
+}
+
+/// A `wind` key — of `[launch]` or of an aircraft's `[condition]`: `[speed, from]` (a
+/// constant wind) or the table `{ profile | file, reference }` (a profile). One format.
+pub(super) fn wind_value(v: &Value) -> Res<WindProfile> {
+    match v.v {
+        toml::de::DeValue::Table(_) => wind_profile(&v.table()?),
+        _ => {
+            let a = v.array_n(2, "speed and the direction it blows from")?;
+            let s = wind_speed(&a[0], a[0].quantity(Dim::VELOCITY)?, 20.0)?;
+            let d = wind_direction(&a[1], a[1].quantity(Dim::ANGLE)?)?;
+            Ok(WindProfile::constant(s, d))
+        }
+    }
 }
 
 /// A wind speed, m/s: error outside 0 … 100 m/s, a warning above `warn`.
