@@ -600,10 +600,11 @@ fn print_summary(text: &str) -> Result<Outcome, CliError> {
     Ok(Outcome::Success)
 }
 
+/// The inertia tensor, the vehicle's name and the vehicle (when one was read).
+type Inertia = (Matrix3<f64>, Option<String>, Option<crate::model::Aircraft>);
+
 /// The inertia tensor (from --inertia or the vehicle) and the vehicle's name, if any.
-fn rotation_inertia(
-    args: &Args,
-) -> Result<(Matrix3<f64>, Option<String>, Option<crate::model::Aircraft>), CliError> {
+fn rotation_inertia(args: &Args) -> Result<Inertia, CliError> {
     match (&args.inertia, &args.vehicle) {
         (Some(text), p) => {
             let j = parse_inertia(text)?;
@@ -1353,7 +1354,7 @@ mod six_dof {
             guess_controls: su.trim.controls,
             temperature_offset_k: cfg.temperature_offset_k,
             disturbance: su.disturbance.clone(),
-            follow_local_level: true,
+            follow_local_level: false,
         };
         let et = trim_earth(&eeom, &req).map_err(orient_err)?;
         // The increments of --elevator etc. act on the round-Earth trim's controls.
@@ -1646,7 +1647,8 @@ mod six_dof {
         let mut t = Table::new(["quantity", "initial", "final"]).with_title(format!(
             "\nRound Earth (geodetic; velocity and Euler angles relative to the local NED frame; trimmed on the rotating Earth in {trim_iterations} Newton iterations)"
         ));
-        let rows: [(&str, fn(&EarthSampleReport) -> f64, usize); 16] = [
+        type Row = (&'static str, fn(&EarthSampleReport) -> f64, usize);
+        let rows: [Row; 16] = [
             ("latitude_deg", |s| s.latitude_deg, 10),
             ("longitude_deg", |s| s.longitude_deg, 10),
             ("altitude_m", |s| s.altitude_m, 9),
