@@ -17,3 +17,4 @@ mod trim;
 mod turbulence;
 mod tutorial;
 mod verify;
+mod wind;
