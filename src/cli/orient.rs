@@ -4,7 +4,7 @@
 //! angular-momentum drift, solver work) and streams the history to `-o FILE.csv`.
 //! Equations and examples: docs/orient.md.
 
-use super::common::{write_plot, Format, OutputArgs, PlotArgs};
+use super::common::{Format, OutputArgs, PlotArgs};
 use super::{CliError, Outcome};
 use crate::analysis::orient::{
     simulate, OrientConfig, OrientError, OrientResult, Sample, TorqueInterp, TorqueSchedule,
@@ -558,7 +558,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             "orient: {}, {mode}",
             vehicle_name.as_deref().unwrap_or("--inertia")
         );
-        write_plot(&plot::attitude_figure(&title, &tr), path)?;
+        write_plot_atomic(&plot::attitude_figure(&title, &tr), path)?;
     }
     let text = match args.output.format {
         Format::Table => render_table(&args, &cfg, vehicle_name.as_deref(), &result, &warnings),
@@ -580,6 +580,14 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         Format::Csv => render_csv(&result),
     };
     print_summary(&text)
+}
+
+/// Write a figure as SVG through `report::output::write_atomic` (temporary file, renamed on
+/// success).
+fn write_plot_atomic(figure: &Figure, path: &Path) -> Result<(), CliError> {
+    let svg = figure.to_svg().map_err(CliError::numerical)?;
+    crate::report::output::write_atomic(path, svg.as_bytes())
+        .map_err(|e| CliError::io(&format!("writing the plot `{}`", path.display()), e))
 }
 
 /// The report as the JSON of `report::output::to_json`, newline-terminated.
@@ -1420,7 +1428,7 @@ mod six_dof {
             tr.finish();
             plot::note_stride(&tr);
             let title = format!("orient --six-dof: {}", su.ac.name);
-            write_plot(&plot::six_dof_figure(&title, &tr), p)?;
+            write_plot_atomic(&plot::six_dof_figure(&title, &tr), p)?;
         }
         let text = match args.output.format {
             Format::Json => json_text(&report(args, &su, &flown, warnings))?,
