@@ -406,3 +406,90 @@ pub fn trim_earth(eom: &EcefEom, req: &EarthTrimRequest) -> Result<EarthTrim, Or
         z[2]
     )))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::trim::{TrimCondition, TrimRequest, Trimmer};
+
+    /// On a sphere the transport rate of a northward flight is V/(R + h) about −east, and of
+    /// an eastward one V/(R + h) about north with −V tan φ/(R + h) about down.
+    #[test]
+    fn transport_rate_on_a_sphere() {
+        let e = Earth::SPHERE;
+        let g = Geodetic {
+            latitude_rad: 0.5,
+            longitude_rad: 0.0,
+            altitude_m: 1000.0,
+        };
+        let r = e.equatorial_radius_m + 1000.0;
+        let n = transport_rate_ned(&e, &g, &Vector3::new(100.0, 0.0, 0.0));
+        assert!((n - Vector3::new(0.0, -100.0 / r, 0.0)).norm() < 1e-18);
+        let n = transport_rate_ned(&e, &g, &Vector3::new(0.0, 100.0, 0.0));
+        let want = Vector3::new(100.0 / r, 0.0, -100.0 * 0.5f64.tan() / r);
+        assert!((n - want).norm() < 1e-18);
+    }
+
+    /// The 747 trimmed on rotating WGS-84 (45° N, heading 45°) converges, and its flight
+    /// then holds speed and altitude: over 20 s the altitude moves by less than 0.05 m and
+    /// the airspeed by less than 1e-3 m/s (a trimmed flight; the tolerance is far above the
+    /// integration error at rtol 1e-10 and far below a phugoid's metres).
+    #[test]
+    fn round_earth_trim_holds_the_747_level() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("aircraft/b747.toml");
+        let ac = crate::input::vehicle::load_aircraft(&path).unwrap();
+        let cond = TrimCondition {
+            request: TrimRequest::Level,
+            airspeed_m_s: 235.9,
+            altitude_m: ac.condition.altitude_m,
+            temperature_offset_k: 0.0,
+        };
+        let flat = Trimmer::new(&ac).unwrap().trim(&cond, None).unwrap();
+        let eom = earth_eom(&Eom::new(&ac).unwrap(), Earth::WGS84).unwrap();
+        let req = EarthTrimRequest {
+            position: Geodetic {
+                latitude_rad: 45f64.to_radians(),
+                longitude_rad: 0.0,
+                altitude_m: -flat.state[12],
+            },
+            airspeed_m_s: cond.airspeed_m_s,
+            heading_rad: 45f64.to_radians(),
+            guess_alpha_rad: flat.alpha_rad,
+            guess_controls: flat.controls,
+            temperature_offset_k: 0.0,
+            disturbance: None,
+            follow_local_level: true,
+        };
+        let t = trim_earth(&eom, &req).unwrap();
+        assert!(t.iterations < 10 && t.residual.iter().all(|r| r.abs() < 1e-9));
+        assert!(
+            (t.alpha_rad - flat.alpha_rad).abs() > 1e-6,
+            "the relief changes α"
+        );
+        let cfg = EarthFlightConfig {
+            initial: t.initial,
+            controls: t.controls,
+            schedule: None,
+            temperature_offset_k: 0.0,
+            duration_s: 20.0,
+            output_dt_s: 1.0,
+            tolerances: Tolerances {
+                rtol: 1e-10,
+                atol: 1e-10,
+                ..Default::default()
+            },
+            disturbance: None,
+        };
+        let (mut h, mut v) = (Vec::new(), Vec::new());
+        simulate_earth(&eom, &cfg, &mut |s| {
+            h.push(s.geodetic.altitude_m);
+            v.push(s.six.airspeed_m_s);
+        })
+        .unwrap();
+        let span = |x: &[f64]| {
+            x.iter().cloned().fold(f64::MIN, f64::max) - x.iter().cloned().fold(f64::MAX, f64::min)
+        };
+        assert!(span(&h) < 0.05, "altitude span {} m", span(&h));
+        assert!(span(&v) < 1e-3, "airspeed span {} m/s", span(&v));
+    }
+}
