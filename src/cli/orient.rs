@@ -1321,15 +1321,19 @@ mod six_dof {
         extra: Option<&EarthSample>,
     ) -> std::io::Result<()> {
         let v = SixDofSampleReport::new(s).csv_values();
-        let mut line = v.map(|x| x.to_string()).join(",");
+        write!(w, "{}", v[0])?;
+        for x in &v[1..] {
+            write!(w, ",{x}")?;
+        }
         if let Some(e) = extra {
-            line.push_str(&format!(
+            write!(
+                w,
                 ",{},{}",
                 e.geodetic.latitude_rad.to_degrees(),
                 e.geodetic.longitude_rad.to_degrees()
-            ));
+            )?;
         }
-        writeln!(w, "{line}")
+        writeln!(w)
     }
 
     /// The run's outcome: the summary, and on a round Earth the first and last samples and

@@ -806,6 +806,26 @@ mod tests {
         }
     }
 
+    /// The wind acts and the comparison sees it: case 6 is case 7 without the wind, and its
+    /// flight lies outside case 7's spread by far more than the tolerance (0.002 ft/s: the
+    /// tools' sphere drifts 4.7 ft/s east by 30 s, ours without the wind only the Coriolis
+    /// 2.1 ft/s), while case 7's own flight is inside.
+    #[test]
+    fn case_7_without_its_wind_leaves_the_spread() {
+        let ctx = Context::default();
+        let (k6, k7) = (4, 5);
+        assert_eq!((NESC_CASES[k6].number, NESC_CASES[k7].number), (6, 7));
+        let worst = |k: usize| {
+            compare(nesc_run(&ctx, k).unwrap(), 7, NESC_CASES[k7].samples_csv, 2)
+                .unwrap()
+                .iter()
+                .map(|s| (s.ours - s.reference).abs())
+                .fold(0.0, f64::max)
+        };
+        assert!(worst(k6) > 2.0, "still air: {} ft/s", worst(k6));
+        assert!(worst(k7) < 2e-3, "in the wind: {} ft/s", worst(k7));
+    }
+
     /// Case 8's profile is the linear east shear −20 + 90 h/30,000 ft/s of its comment.
     #[test]
     fn case_8_wind_is_the_linear_shear() {

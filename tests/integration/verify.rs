@@ -72,6 +72,36 @@ fn nesc_check_case_6_sphere_ellipsoidal_earth() {
 }
 
 #[test]
+fn nesc_check_case_7_sphere_in_a_steady_wind() {
+    nesc_round_earth("07");
+}
+
+#[test]
+fn nesc_check_case_8_sphere_in_a_linear_wind_shear() {
+    nesc_round_earth("08");
+}
+
+/// NESC check-cases 11 and 12, the F-16 flown 180 s: 7 quantities, every 5 s (37 times)
+/// against sim_02 and sim_04.
+fn nesc_f16_flight(case: &str) {
+    let r = group(&format!("nesc{case}."), 7);
+    let expect = [2 * 37, 37, 3 * 37, 3 * 37, 3 * 37, 37, 37];
+    for (c, n) in r.iter().zip(expect) {
+        assert_eq!(c.samples, n, "{}", c.id);
+    }
+}
+
+#[test]
+fn nesc_check_case_11_f16_subsonic_180_s() {
+    nesc_f16_flight("11");
+}
+
+#[test]
+fn nesc_check_case_12_f16_supersonic_180_s() {
+    nesc_f16_flight("12");
+}
+
+#[test]
 fn nesc_check_case_9_eastward_cannonball() {
     nesc_round_earth("09");
 }
@@ -193,8 +223,12 @@ fn every_case_belongs_to_a_tested_group() {
         "nesc04.",
         "nesc05.",
         "nesc06.",
+        "nesc07.",
+        "nesc08.",
         "nesc09.",
         "nesc10.",
+        "nesc11.",
+        "nesc12.",
         "coriolis.",
         "us1976.",
         "b747.",
