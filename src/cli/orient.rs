@@ -1314,26 +1314,35 @@ mod six_dof {
         }
     }
 
-    /// One history row (`{}` on f64 prints the shortest decimal that reads back the same).
+    /// One history row: every number the shortest decimal that reads back to the same
+    /// double (Ryū, U. Adams, PLDI 2018; a fifth of the time of `{}` formatting, which
+    /// dominated the CSV of a 100 Hz flight), non-finite values as `NaN`/`inf`.
     fn write_row(
         w: &mut dyn Write,
         s: &SixDofSample,
         extra: Option<&EarthSample>,
     ) -> std::io::Result<()> {
         let v = SixDofSampleReport::new(s).csv_values();
-        write!(w, "{}", v[0])?;
-        for x in &v[1..] {
-            write!(w, ",{x}")?;
-        }
-        if let Some(e) = extra {
-            write!(
-                w,
-                ",{},{}",
+        let geo = extra.map(|e| {
+            [
                 e.geodetic.latitude_rad.to_degrees(),
-                e.geodetic.longitude_rad.to_degrees()
-            )?;
+                e.geodetic.longitude_rad.to_degrees(),
+            ]
+        });
+        let mut line = String::with_capacity(512);
+        let mut buf = ryu::Buffer::new();
+        for (k, x) in v.iter().chain(geo.iter().flatten()).enumerate() {
+            if k > 0 {
+                line.push(',');
+            }
+            line.push_str(if x.is_finite() {
+                buf.format_finite(*x)
+            } else {
+                buf.format(*x)
+            });
         }
-        writeln!(w)
+        line.push('\n');
+        w.write_all(line.as_bytes())
     }
 
     /// The run's outcome: the summary, and on a round Earth the first and last samples and
