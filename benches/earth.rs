@@ -182,7 +182,7 @@ fn f16_case11(c: &mut Criterion) {
         guess_alpha_rad: trim.alpha_rad,
         guess_controls: trim.controls,
         temperature_offset_k: 0.0,
-        disturbance: None,
+        wind: None,
         follow_local_level: false,
     };
     let et = trim_earth(&earth, &req).unwrap();

@@ -253,8 +253,10 @@ pub struct EarthTrimRequest {
     pub guess_alpha_rad: f64,
     pub guess_controls: Controls,
     pub temperature_offset_k: f64,
-    /// The air's motion at t = 0 (its steady wind is part of the trimmed state).
-    pub disturbance: Option<Disturbance>,
+    /// The steady wind: the trim is relative to the air, the Earth-relative velocity adds
+    /// the wind at the start (turbulence and gusts are perturbations of the trimmed flight,
+    /// not part of it).
+    pub wind: Option<crate::physics::wind::WindProfile>,
     /// `true`: the body starts at rest in the local NED frame (its rates relative to the
     /// Earth are the transport rate, so it stays level as it flies); `false`: at rest
     /// relative to the Earth (zero Earth-relative rates — the NESC check-cases' initial
@@ -301,8 +303,8 @@ impl EarthTrimRequest {
         let c_bn = dcm_body_from_ned(&quat_from_euler321(euler.x, euler.y, euler.z));
         let (sa, ca) = alpha_rad.sin_cos();
         let air_body = Vector3::new(ca, 0.0, sa) * self.airspeed_m_s;
-        let wind_ned = self.disturbance.as_ref().map_or(Vector3::zeros(), |d| {
-            c_bn.transpose() * d.at(0.0, self.position.altitude_m, &c_bn).velocity_body_m_s
+        let wind_ned = self.wind.as_ref().map_or(Vector3::zeros(), |w| {
+            w.wind_ned_m_s(self.position.altitude_m)
         });
         let v_ned = c_bn.transpose() * air_body + wind_ned;
         EcefInitial {
@@ -332,9 +334,12 @@ pub fn trim_earth(eom: &EcefEom, req: &EarthTrimRequest) -> Result<EarthTrim, Or
         let mut c = req.guess_controls;
         c.elevator_rad = z[1];
         c.throttle = z[2];
-        let air = req.disturbance.as_ref().map(|d| {
+        let air = req.wind.as_ref().map(|w| {
             let (c_bn, g) = eom.local_attitude(&y);
-            d.at(0.0, g.altitude_m, &c_bn)
+            crate::physics::turbulence::AirDisturbance {
+                velocity_body_m_s: c_bn * w.wind_ned_m_s(g.altitude_m),
+                rates_body_rad_s: Vector3::zeros(),
+            }
         });
         let ev = eom
             .evaluate(&y, &c, req.temperature_offset_k, air.as_ref())
@@ -457,7 +462,7 @@ mod tests {
             guess_alpha_rad: flat.alpha_rad,
             guess_controls: flat.controls,
             temperature_offset_k: 0.0,
-            disturbance: None,
+            wind: None,
             follow_local_level: true,
         };
         let t = trim_earth(&eom, &req).unwrap();

@@ -1374,7 +1374,7 @@ mod six_dof {
             guess_alpha_rad: su.trim.alpha_rad,
             guess_controls: su.trim.controls,
             temperature_offset_k: cfg.temperature_offset_k,
-            disturbance: su.disturbance.clone(),
+            wind: su.disturbance.as_ref().and_then(|d| d.wind.clone()),
             follow_local_level: false,
         };
         let et = trim_earth(&eeom, &req).map_err(orient_err)?;

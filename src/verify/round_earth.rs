@@ -611,7 +611,7 @@ pub(super) fn f16_trimmed(
         guess_alpha_rad: flat.alpha_rad,
         guess_controls: flat.controls,
         temperature_offset_k: 0.0,
-        disturbance: None,
+        wind: None,
         follow_local_level: false,
     };
     let trim = trim_earth(&eom, &req).map_err(|e| e.to_string())?;
