@@ -46,3 +46,18 @@ pub const G0_M_S2: f64 = crate::units::G0_M_S2;
 
 /// Service-ceiling rate of climb: 100 ft/min = 0.508 m/s (Anderson APD §5.10).
 pub const SERVICE_CEILING_RATE_M_S: f64 = 100.0 * crate::units::FT_M / 60.0;
+
+/// The inputs every performance report echoes (first in its JSON, after `version`).
+#[derive(Clone, Debug, serde::Serialize, schemars::JsonSchema)]
+pub struct Echo {
+    /// Program version.
+    pub version: String,
+    pub vehicle: String,
+    pub vehicle_file: String,
+    /// The drag model in words (`parabolic polar CD = …`, `trimmed surfaces …`).
+    pub drag_model: String,
+    /// `jet`, `propeller`, `tables` or `none`.
+    pub engine: String,
+    pub mass_kg: f64,
+    pub temperature_offset_k: f64,
+}

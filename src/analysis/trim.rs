@@ -124,7 +124,7 @@ pub struct StaticStability {
 
 /// h_n = h_ac + η V_H (a_t/a)(1 − dε/dα) − Cm_α,body/a (Etkin & Reid, *Dynamics of Flight*,
 /// 3rd ed., eq. 2.3,27 with the lift slope a of the whole aircraft; η = 1).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
 pub struct TailVolumeNeutralPoint {
     pub neutral_point_m: f64,
     pub wing_ac_m: f64,

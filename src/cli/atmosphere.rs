@@ -1,14 +1,16 @@
 //! `flightmech atmosphere`: a US1976 table (docs/atmosphere.md).
 
-use super::common::{write_plot, Format, OutputArgs, PlotArgs, UnitSystem};
+use super::common::{emit, write_plot, write_rows, Format, OutputArgs, PlotArgs, UnitSystem};
 use super::{CliError, Outcome};
+use crate::analysis::atmosphere::{atmosphere_table, AtmosphereRow};
 use crate::physics::atmosphere::{
-    geometric_to_geopotential_m, geopotential_to_geometric_m, max_geopotential_altitude_m, us1976,
-    AtmosphereState, MAX_GEOMETRIC_ALTITUDE_M, MIN_GEOPOTENTIAL_ALTITUDE_M, RHO0_KG_M3,
+    geopotential_to_geometric_m, max_geopotential_altitude_m, MAX_GEOMETRIC_ALTITUDE_M,
+    MIN_GEOPOTENTIAL_ALTITUDE_M,
 };
 use crate::report::plot::{Figure, Legend, Panel};
-use crate::report::table::{fixed, num, Table};
-use crate::units::{parse_expect, Dim, FT_M, KT_M_S, LBF_N, SLUG_KG};
+use crate::report::render::csv_string;
+use crate::report::views::atmosphere::csv_rows;
+use crate::units::{parse_expect, Dim};
 use std::io::Write;
 
 /// Most rows one table may have (a step far too small for the range is a usage mistake).
@@ -48,68 +50,44 @@ pub struct Args {
     pub plot: PlotArgs,
 }
 
-/// One row: the altitude as given, both altitude kinds, and the state.
-#[derive(Clone, Copy, Debug)]
-struct Row {
-    altitude_m: f64,
-    geopotential_m: f64,
-    geometric_m: f64,
-    state: AtmosphereState,
-}
-
 pub fn run(args: Args) -> Result<Outcome, CliError> {
     let d_t = match &args.temperature_offset {
         Some(s) => parse_temperature_difference(s)
             .map_err(|e| CliError::input_msg(format!("--temperature-offset: {e}")))?,
         None => 0.0,
     };
-    let altitudes = altitudes(&args)?;
-    let rows = altitudes
-        .iter()
-        .map(|&alt| {
-            let (h, z) = if args.geometric {
-                (geometric_to_geopotential_m(alt), alt)
-            } else {
-                (alt, geopotential_to_geometric_m(alt))
-            };
-            let state = us1976(h, d_t).map_err(|e| CliError::input_msg(e.to_string()))?;
-            Ok(Row {
-                altitude_m: alt,
-                geopotential_m: h,
-                geometric_m: z,
-                state,
-            })
-        })
-        .collect::<Result<Vec<Row>, CliError>>()?;
-
+    let report = atmosphere_table(&altitudes(&args)?, d_t, args.geometric)
+        .map_err(|e| CliError::input_msg(e.to_string()))?;
     if let Some(path) = &args.output.output {
-        let mut f = std::fs::File::create(path)
-            .map_err(|e| CliError::io(&format!("cannot create {}", path.display()), e))?;
-        f.write_all(csv(&rows, args.geometric).as_bytes())
-            .map_err(|e| CliError::io(&format!("cannot write {}", path.display()), e))?;
+        write_rows(path, csv_rows(&report))?;
     }
     if let Some(path) = &args.plot.plot {
-        write_plot(&figure(&rows, d_t, args.geometric)?, path)?;
+        write_plot(&figure(&report.rows, d_t, args.geometric)?, path)?;
     }
-    let text = match args.output.format {
-        Format::Table => table(&rows, d_t, args.geometric, args.units),
-        Format::Csv => csv(&rows, args.geometric),
-        Format::Json => json(&rows, d_t, args.geometric),
-    };
-    let mut out = std::io::stdout().lock();
-    out.write_all(text.as_bytes())
-        .and_then(|_| out.flush())
-        .map_err(|e| CliError::io("cannot write to stdout", e))?;
+    if args.output.format == Format::Csv {
+        let text =
+            csv_string(csv_rows(&report)).map_err(|e| CliError::numerical(format!("CSV: {e}")))?;
+        let mut out = std::io::stdout().lock();
+        return out
+            .write_all(text.as_bytes())
+            .and_then(|_| out.flush())
+            .map(|_| Outcome::Success)
+            .map_err(|e| CliError::io("cannot write to stdout", e));
+    }
+    emit(
+        &report,
+        args.output.format,
+        crate::report::render::View::units(args.units),
+    )?;
     Ok(Outcome::Success)
 }
 
 /// T, p and ρ against altitude, side by side with a shared altitude axis (p and ρ on log
 /// axes: they fall by five decades over 0–86 km). With an ISA offset the standard day is
 /// drawn dashed beside it.
-fn figure(rows: &[Row], d_t: f64, geometric: bool) -> Result<Figure, CliError> {
+fn figure(rows: &[AtmosphereRow], d_t: f64, geometric: bool) -> Result<Figure, CliError> {
     let alt_km: Vec<f64> = rows.iter().map(|r| r.altitude_m / 1000.0).collect();
-    let col =
-        |f: fn(&AtmosphereState) -> f64| rows.iter().map(|r| f(&r.state)).collect::<Vec<f64>>();
+    let col = |f: fn(&AtmosphereRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
     let (t, p, rho) = (
         col(|s| s.temperature_k),
         col(|s| s.pressure_pa),
@@ -122,17 +100,14 @@ fn figure(rows: &[Row], d_t: f64, geometric: bool) -> Result<Figure, CliError> {
     };
     let day = format!("ISA{d_t:+} K");
     let std_day = if d_t != 0.0 {
-        let s = rows
-            .iter()
-            .map(|r| us1976(r.geopotential_m, 0.0))
-            .collect::<Result<Vec<AtmosphereState>, _>>()
-            .map_err(|e| CliError::input_msg(e.to_string()))?;
-        Some(s)
+        let h: Vec<f64> = rows.iter().map(|r| r.geopotential_altitude_m).collect();
+        let s = atmosphere_table(&h, 0.0, false).map_err(|e| CliError::input_msg(e.to_string()))?;
+        Some(s.rows)
     } else {
         None
     };
     let single = rows.len() == 1;
-    let panel = |x_label: &str, xs: &[f64], f: fn(&AtmosphereState) -> f64, log: bool| {
+    let panel = |x_label: &str, xs: &[f64], f: fn(&AtmosphereRow) -> f64, log: bool| {
         let mut p = Panel::new().x_label(x_label).legend(Legend::None);
         if log {
             p = p.x_log();
@@ -259,150 +234,6 @@ fn altitudes(args: &Args) -> Result<Vec<f64>, CliError> {
             }
         })
         .collect())
-}
-
-fn table(rows: &[Row], d_t: f64, geometric: bool, units: UnitSystem) -> String {
-    let title = format!(
-        "US Standard Atmosphere 1976, ISA{:+} K, σ = ρ/{RHO0_KG_M3} kg/m³; altitudes {}",
-        d_t,
-        if geometric {
-            "geometric (given) and geopotential"
-        } else {
-            "geopotential (given) and geometric"
-        }
-    );
-    let (h_col, z_col) = ("H geopotential", "Z geometric");
-    let mut t = match units {
-        UnitSystem::Si => Table::new([
-            format!("{h_col} (m)"),
-            format!("{z_col} (m)"),
-            "T (K)".into(),
-            "T (°C)".into(),
-            "p (Pa)".into(),
-            "ρ (kg/m³)".into(),
-            "σ = ρ/ρ0 (-)".into(),
-            "a (m/s)".into(),
-            "μ (Pa·s)".into(),
-            "ν (m²/s)".into(),
-        ]),
-        UnitSystem::Imperial => Table::new([
-            format!("{h_col} (ft)"),
-            format!("{z_col} (ft)"),
-            "T (°R)".to_string(),
-            "T (°F)".into(),
-            "p (lbf/ft²)".into(),
-            "p (inHg)".into(),
-            "ρ (slug/ft³)".into(),
-            "σ = ρ/ρ0 (-)".into(),
-            "a (ft/s)".into(),
-            "a (kt)".into(),
-            "μ (lbf·s/ft²)".into(),
-            "ν (ft²/s)".into(),
-        ]),
-    }
-    .with_title(title);
-    for r in rows {
-        let s = &r.state;
-        let sigma = s.density_kg_m3 / RHO0_KG_M3;
-        match units {
-            UnitSystem::Si => t.push([
-                fixed(r.geopotential_m, 1),
-                fixed(r.geometric_m, 1),
-                fixed(s.temperature_k, 3),
-                fixed(s.temperature_k - 273.15, 3),
-                num(s.pressure_pa, 6),
-                num(s.density_kg_m3, 6),
-                num(sigma, 5),
-                num(s.speed_of_sound_m_s, 6),
-                num(s.dynamic_viscosity_pa_s, 5),
-                num(s.kinematic_viscosity_m2_s, 5),
-            ]),
-            UnitSystem::Imperial => {
-                let t_r = s.temperature_k * 1.8;
-                t.push([
-                    fixed(r.geopotential_m / FT_M, 1),
-                    fixed(r.geometric_m / FT_M, 1),
-                    fixed(t_r, 3),
-                    fixed(t_r - 459.67, 3),
-                    num(s.pressure_pa / (LBF_N / (FT_M * FT_M)), 6),
-                    num(s.pressure_pa / INHG_PA, 6),
-                    num(s.density_kg_m3 / (SLUG_KG / FT_M.powi(3)), 6),
-                    num(sigma, 5),
-                    num(s.speed_of_sound_m_s / FT_M, 6),
-                    num(s.speed_of_sound_m_s / KT_M_S, 6),
-                    num(s.dynamic_viscosity_pa_s / (LBF_N / (FT_M * FT_M)), 5),
-                    num(s.kinematic_viscosity_m2_s / (FT_M * FT_M), 5),
-                ])
-            }
-        }
-    }
-    t.render()
-}
-
-/// Inch of mercury (conventional, 0 °C), Pa — NIST SP 811 B.8.
-const INHG_PA: f64 = 3386.389;
-
-/// CSV, SI, full precision (shortest round-trip representation of each f64).
-fn csv(rows: &[Row], geometric: bool) -> String {
-    let other = if geometric {
-        "geopotential_alt_m"
-    } else {
-        "geometric_alt_m"
-    };
-    let mut s = format!(
-        "alt_m,{other},temperature_k,pressure_pa,density_kg_m3,speed_of_sound_m_s,\
-         dynamic_viscosity_pa_s,kinematic_viscosity_m2_s\n"
-    );
-    for r in rows {
-        let st = &r.state;
-        let o = if geometric {
-            r.geopotential_m
-        } else {
-            r.geometric_m
-        };
-        s.push_str(&format!(
-            "{},{},{},{},{},{},{},{}\n",
-            r.altitude_m,
-            o,
-            st.temperature_k,
-            st.pressure_pa,
-            st.density_kg_m3,
-            st.speed_of_sound_m_s,
-            st.dynamic_viscosity_pa_s,
-            st.kinematic_viscosity_m2_s
-        ));
-    }
-    s
-}
-
-fn json(rows: &[Row], d_t: f64, geometric: bool) -> String {
-    let rows: Vec<serde_json::Value> = rows
-        .iter()
-        .map(|r| {
-            let s = &r.state;
-            serde_json::json!({
-                "altitude_m": r.altitude_m,
-                "geopotential_altitude_m": r.geopotential_m,
-                "geometric_altitude_m": r.geometric_m,
-                "temperature_k": s.temperature_k,
-                "pressure_pa": s.pressure_pa,
-                "density_kg_m3": s.density_kg_m3,
-                "speed_of_sound_m_s": s.speed_of_sound_m_s,
-                "dynamic_viscosity_pa_s": s.dynamic_viscosity_pa_s,
-                "kinematic_viscosity_m2_s": s.kinematic_viscosity_m2_s,
-            })
-        })
-        .collect();
-    let v = serde_json::json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "model": "US1976",
-        "altitude_kind": if geometric { "geometric" } else { "geopotential" },
-        "temperature_offset_k": d_t,
-        "rows": rows,
-    });
-    let mut s = serde_json::to_string_pretty(&v).unwrap_or_default();
-    s.push('\n');
-    s
 }
 
 #[cfg(test)]

@@ -12,12 +12,65 @@ pub enum Format {
     Json,
 }
 
-/// `--units si|imperial` for human-readable tables (CSV and JSON are always SI).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Default)]
-pub enum UnitSystem {
-    #[default]
-    Si,
-    Imperial,
+/// `--units si|imperial|pilot` for human-readable tables (CSV and JSON are always SI).
+pub use crate::report::render::Units as UnitSystem;
+
+/// `--units` and `--wide`: flatten into the `Args` of a command whose tables follow them.
+#[derive(ClapArgs, Debug, Clone, Copy, Default)]
+pub struct UnitArgs {
+    /// Units of the tables for people (pilot: kt, ft, ft/min, nm, lb, with KEAS and KCAS
+    /// beside KTAS). CSV and JSON are always SI with unit-suffixed keys.
+    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    pub units: UnitSystem,
+    /// Every column and every row of the sweep tables (by default they fit 120 characters
+    /// and show about a dozen rows; JSON and -o always carry everything).
+    #[arg(long)]
+    pub wide: bool,
+}
+
+impl UnitArgs {
+    /// The table view these flags ask for.
+    pub fn view(&self) -> crate::report::render::View {
+        crate::report::render::View {
+            units: self.units,
+            wide: self.wide,
+        }
+    }
+}
+
+/// Print a typed report on stdout in `format`: its tables in `units`, its one-row summary
+/// CSV, or its JSON (envelope with `schema_version` and `command`).
+/// `view` (units, wide) changes the tables only.
+pub fn emit<R: crate::report::render::Render>(
+    report: &R,
+    format: Format,
+    view: crate::report::render::View,
+) -> Result<(), super::CliError> {
+    use std::io::Write;
+    let text = match format {
+        Format::Table => report.render_text(view),
+        Format::Csv => crate::report::render::summary_csv(report)
+            .map_err(|e| super::CliError::numerical(format!("CSV: {e}")))?,
+        Format::Json => {
+            let mut s = crate::report::output::to_json(R::COMMAND, report)
+                .map_err(|e| super::CliError::numerical(format!("JSON: {e}")))?;
+            s.push('\n');
+            s
+        }
+    };
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|_| out.flush())
+        .map_err(|e| super::CliError::io("cannot write to stdout", e))
+}
+
+/// Write CSV rows to `path` atomically (exit 2 if the file cannot be written).
+pub fn write_rows<T: serde::Serialize>(
+    path: &std::path::Path,
+    rows: impl IntoIterator<Item = T>,
+) -> Result<(), super::CliError> {
+    crate::report::render::write_csv_rows(path, rows)
+        .map_err(|e| super::CliError::input_msg(format!("cannot write {}: {e}", path.display())))
 }
 
 /// Output flags: summary format, CSV history, SVG plot.

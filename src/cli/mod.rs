@@ -14,6 +14,7 @@ pub mod orient;
 pub mod performance;
 pub mod range;
 pub mod rocket;
+pub mod schema;
 pub mod trim;
 pub mod turn;
 pub mod verify;
@@ -57,6 +58,8 @@ pub enum Command {
     Man(man::Args),
     /// Run the built-in verification suite against published references.
     Verify(verify::Args),
+    /// Print the JSON Schema of a command's `--format json` output (docs/schema/).
+    Schema(schema::Args),
 }
 
 /// Exit status of a command that ran to its end.
@@ -156,5 +159,6 @@ pub fn run(command: Command) -> Result<Outcome, CliError> {
         Command::Completions(a) => completions::run(a),
         Command::Man(a) => man::run(a),
         Command::Verify(a) => verify::run(a),
+        Command::Schema(a) => schema::run(a),
     }
 }

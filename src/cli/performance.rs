@@ -64,6 +64,19 @@ impl Setup {
         }
     }
 
+    /// The inputs every typed performance report echoes.
+    pub fn report_echo(&self) -> crate::analysis::performance::Echo {
+        crate::analysis::performance::Echo {
+            version: env!("CARGO_PKG_VERSION").into(),
+            vehicle: self.aircraft.name.clone(),
+            vehicle_file: self.vehicle.display().to_string(),
+            drag_model: self.drag.describe(),
+            engine: self.engine_name().into(),
+            mass_kg: self.mass_kg,
+            temperature_offset_k: self.isa.temperature_offset_k,
+        }
+    }
+
     /// The inputs every JSON summary echoes.
     pub fn echo(&self, s: &mut Summary) {
         s.text("vehicle", "vehicle", &self.aircraft.name);

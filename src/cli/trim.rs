@@ -5,18 +5,19 @@
 //! Level flight by default; `--gamma` / `--climb-rate` climb or descend; `--bank` or
 //! `--load-factor` a coordinated level turn; `--pull-up --load-factor N` a symmetric pull-up.
 
-use super::common::{write_plot, ConditionArgs, Format, OutputArgs, PlotArgs};
+use super::common::{emit, write_plot, ConditionArgs, Format, OutputArgs, PlotArgs};
 use super::{CliError, Outcome};
 use crate::analysis::trim::{
     StaticStability, TrimCondition, TrimError, TrimRequest, TrimResult, Trimmer, RESIDUAL_NAMES,
 };
+use crate::analysis::trim_report::{moments_report, trim_report};
 use crate::input::vehicle::load_aircraft;
 use crate::model::{Aircraft, AirspeedSpec};
 use crate::physics::atmosphere;
 use crate::report::plot::{Figure, Panel, Series};
-use crate::report::table::{num, Table};
+use crate::report::render::View;
+use crate::report::table::num;
 use crate::units::{parse_expect, Dim};
-use serde_json::{json, Value as Json};
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
@@ -314,16 +315,12 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             res.controls.elevator_rad.to_degrees()
         )));
     }
-    let j = result_json(&ac, &res, &st);
-    let out = match fmt {
-        Format::Json => serde_json::to_string_pretty(&j).expect("plain JSON") + "\n",
-        Format::Csv => {
-            let (h, r) = csv_row(&res, &st);
-            format!("{}\n{}\n", h.join(","), r.join(","))
-        }
-        Format::Table => result_table(&ac, &res, &st),
-    };
-    write_stdout(&out)?;
+    if fmt == Format::Csv {
+        let (h, r) = csv_row(&res, &st);
+        write_stdout(&format!("{}\n{}\n", h.join(","), r.join(",")))?;
+    } else {
+        emit(&trim_report(&ac, &res, &st), fmt, View::default())?;
+    }
     Ok(Outcome::Success)
 }
 
@@ -332,111 +329,6 @@ fn write_stdout(s: &str) -> Result<(), CliError> {
     o.write_all(s.as_bytes())
         .and_then(|_| o.flush())
         .map_err(|e| CliError::io("writing stdout", e))
-}
-
-fn request_name(r: &TrimRequest) -> &'static str {
-    match r {
-        TrimRequest::Level => "level",
-        TrimRequest::Climb { .. } => "climb",
-        TrimRequest::Turn { .. } => "turn",
-        TrimRequest::PullUp { .. } => "pull_up",
-    }
-}
-
-fn result_json(ac: &Aircraft, r: &TrimResult, st: &StaticStability) -> Json {
-    let c = &r.controls;
-    let mut residuals = serde_json::Map::new();
-    for (n, v) in RESIDUAL_NAMES.iter().zip(r.residuals.iter()) {
-        residuals.insert((*n).into(), json!(v));
-    }
-    let margins: Vec<Json> = r
-        .margins
-        .iter()
-        .map(|m| {
-            if m.name == "throttle" {
-                json!({"control": m.name, "value": m.value, "min": m.min, "max": m.max, "margin": m.margin})
-            } else {
-                json!({"control": m.name, "value_deg": m.value.to_degrees(), "min_deg": m.min.to_degrees(),
-                       "max_deg": m.max.to_degrees(), "margin_deg": m.margin.to_degrees()})
-            }
-        })
-        .collect();
-    let np_mac = match (st.mac_le_x_m, st.mac_m) {
-        (Some(le), Some(mac)) => json!((st.neutral_point_m - le) / mac * 100.0),
-        _ => Json::Null,
-    };
-    let tv = st.tail_volume.map(|t| {
-        json!({
-            "neutral_point_m": t.neutral_point_m,
-            "wing_ac_m": t.wing_ac_m,
-            "tail_volume": t.tail_volume,
-            "wing_lift_slope_per_rad": t.wing_lift_slope_per_rad,
-            "tail_lift_slope_per_rad": t.tail_lift_slope_per_rad,
-            "aircraft_lift_slope_per_rad": t.aircraft_lift_slope_per_rad,
-            "downwash_gradient": t.downwash_gradient,
-        })
-    });
-    let j = json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "vehicle": ac.name,
-        "file": ac.source.display().to_string(),
-        "condition": {
-            "kind": request_name(&r.condition.request),
-            "airspeed_m_s": r.condition.airspeed_m_s,
-            "altitude_m": r.condition.altitude_m,
-            "temperature_offset_k": r.condition.temperature_offset_k,
-            "gamma_deg": r.gamma_rad.to_degrees(),
-            "mass_kg": r.mass_kg,
-        },
-        "solver": {"method": "Newton (SVD least squares, backtracking), central-difference Jacobian",
-                   "tolerance": crate::analysis::trim::RESIDUAL_TOL},
-        "alpha_deg": r.alpha_rad.to_degrees(),
-        "beta_deg": r.beta_rad.to_degrees(),
-        "theta_deg": r.theta_rad.to_degrees(),
-        "phi_deg": r.phi_rad.to_degrees(),
-        "gamma_deg": r.gamma_rad.to_degrees(),
-        "elevator_deg": c.elevator_rad.to_degrees(),
-        "aileron_deg": c.aileron_rad.to_degrees(),
-        "rudder_deg": c.rudder_rad.to_degrees(),
-        "throttle": c.throttle,
-        "thrust_n": r.thrust_n,
-        "drag_n": r.drag_n,
-        "lift_n": r.lift_n,
-        "lift_to_drag": r.lift_to_drag(),
-        "cl": r.cl,
-        "cd": r.cd,
-        "load_factor": r.load_factor,
-        "turn_rate_deg_s": r.turn_rate_rad_s.to_degrees(),
-        "dynamic_pressure_pa": r.dynamic_pressure_pa,
-        "density_kg_m3": r.density_kg_m3,
-        "mach": r.mach,
-        "power_required_w": r.power_required_w,
-        "fuel_flow_kg_s": r.fuel_flow_kg_s,
-    });
-    let extra = json!({
-        "residuals": residuals,
-        "max_residual": r.max_residual,
-        "control_margins": margins,
-        "static_margin": st.static_margin,
-        "neutral_point_m": st.neutral_point_m,
-        "neutral_point_percent_mac": np_mac,
-        "cg_m": r.cg_geom_m,
-        "cm_alpha_per_rad": st.cm_alpha_per_rad,
-        "cl_alpha_per_rad": st.cl_alpha_per_rad,
-        "cn_beta_per_rad": st.cn_beta_per_rad,
-        "cl_beta_per_rad": st.croll_beta_per_rad,
-        "verdicts": {
-            "pitch": if st.cm_alpha_per_rad < 0.0 { "stable (Cm_alpha < 0)" } else { "unstable (Cm_alpha >= 0)" },
-            "directional": if st.cn_beta_per_rad > 0.0 { "stable (Cn_beta > 0)" } else { "unstable (Cn_beta <= 0)" },
-            "lateral": if st.croll_beta_per_rad < 0.0 { "stable (Cl_beta < 0)" } else { "unstable (Cl_beta >= 0)" },
-        },
-        "tail_volume_neutral_point": tv,
-    });
-    let mut j = j;
-    if let (Json::Object(a), Json::Object(b)) = (&mut j, extra) {
-        a.extend(b);
-    }
-    j
 }
 
 fn csv_row(r: &TrimResult, st: &StaticStability) -> (Vec<String>, Vec<String>) {
@@ -495,126 +387,6 @@ fn csv_row(r: &TrimResult, st: &StaticStability) -> (Vec<String>, Vec<String>) {
     (h, v.iter().map(|x| format!("{x:.12e}")).collect())
 }
 
-/// An angle the solver left at round-off (|x| < 1e-12 rad, three orders below what the trim
-/// residual tolerance can resolve) is exactly zero in the printed table: a symmetric trim
-/// shows β = 0, not 6.8e-15 deg. JSON and CSV keep the solver's value.
-fn solver_zero(x_rad: f64) -> f64 {
-    if x_rad.abs() < 1e-12 {
-        0.0
-    } else {
-        x_rad
-    }
-}
-
-/// [`solver_zero`] in degrees, for the table.
-fn table_deg(x_rad: f64) -> f64 {
-    solver_zero(x_rad).to_degrees()
-}
-
-fn result_table(ac: &Aircraft, r: &TrimResult, st: &StaticStability) -> String {
-    let c = &r.controls;
-    let mut t = Table::new(["quantity", "value"]).with_title(format!(
-        "{} — trim ({}) at {} m/s, {} m",
-        ac.name,
-        request_name(&r.condition.request),
-        num(r.condition.airspeed_m_s, 6),
-        num(r.condition.altitude_m, 6)
-    ));
-    let rows: Vec<(&str, f64, usize)> = vec![
-        ("alpha_deg", table_deg(r.alpha_rad), 6),
-        ("theta_deg", table_deg(r.theta_rad), 6),
-        ("gamma_deg", table_deg(r.gamma_rad), 6),
-        ("phi_deg", table_deg(r.phi_rad), 6),
-        ("beta_deg", table_deg(r.beta_rad), 6),
-        ("elevator_deg", table_deg(c.elevator_rad), 6),
-        ("aileron_deg", table_deg(c.aileron_rad), 6),
-        ("rudder_deg", table_deg(c.rudder_rad), 6),
-        ("throttle", c.throttle, 6),
-        ("thrust_n", r.thrust_n, 7),
-        ("drag_n", r.drag_n, 7),
-        ("lift_n", r.lift_n, 7),
-        ("lift_to_drag", r.lift_to_drag(), 6),
-        ("cl", r.cl, 6),
-        ("cd", r.cd, 6),
-        ("load_factor", r.load_factor, 6),
-        ("turn_rate_deg_s", r.turn_rate_rad_s.to_degrees(), 6),
-        ("q_pa", r.dynamic_pressure_pa, 7),
-        ("mach", r.mach, 5),
-        ("power_required_w", r.power_required_w, 7),
-        ("fuel_flow_kg_h", r.fuel_flow_kg_s * 3600.0, 6),
-    ];
-    for (n, v, s) in rows {
-        t.push([n.to_string(), num(v, s)]);
-    }
-    let mut out = t.render();
-    let mut m = Table::new(["control", "value_deg", "min_deg", "max_deg", "margin_deg"])
-        .with_title("\nControls and limits (throttle without unit)");
-    for cm in &r.margins {
-        let k = if cm.name == "throttle" {
-            1.0
-        } else {
-            180.0 / std::f64::consts::PI
-        };
-        m.push([
-            cm.name.to_string(),
-            num(solver_zero(cm.value) * k, 6),
-            num(cm.min * k, 4),
-            num(cm.max * k, 4),
-            num(cm.margin * k, 5),
-        ]);
-    }
-    out.push_str(&m.render());
-    let mut s = Table::new(["quantity", "value", "verdict"])
-        .with_title("\nStatic stability (power off, controls fixed)");
-    let verdict = |ok: bool| if ok { "stable" } else { "unstable" };
-    s.push([
-        "cm_alpha_per_rad".into(),
-        num(st.cm_alpha_per_rad, 6),
-        verdict(st.cm_alpha_per_rad < 0.0).to_string(),
-    ]);
-    s.push([
-        "cn_beta_per_rad".into(),
-        num(st.cn_beta_per_rad, 6),
-        verdict(st.cn_beta_per_rad > 0.0).to_string(),
-    ]);
-    s.push([
-        "cl_beta_per_rad".into(),
-        num(st.croll_beta_per_rad, 6),
-        verdict(st.croll_beta_per_rad < 0.0).to_string(),
-    ]);
-    s.push([
-        "neutral_point_m".into(),
-        num(st.neutral_point_m, 7),
-        String::new(),
-    ]);
-    if let (Some(le), Some(mac)) = (st.mac_le_x_m, st.mac_m) {
-        s.push([
-            "neutral_point_percent_mac".into(),
-            num((st.neutral_point_m - le) / mac * 100.0, 6),
-            String::new(),
-        ]);
-    }
-    s.push([
-        "static_margin_percent_mac".into(),
-        num(st.static_margin * 100.0, 6),
-        verdict(st.static_margin > 0.0).to_string(),
-    ]);
-    if let Some(tv) = &st.tail_volume {
-        s.push([
-            "neutral_point_tail_volume_m".into(),
-            num(tv.neutral_point_m, 7),
-            "h_ac + V_H (a_t/a)(1 - deps/dalpha)".to_string(),
-        ]);
-    }
-    out.push_str(&s.render());
-    let mut rt = Table::new(["residual", "value"]).with_title("\nResiduals (m/s^2, rad/s^2)");
-    for (n, v) in RESIDUAL_NAMES.iter().zip(r.residuals.iter()) {
-        rt.push([n.to_string(), format!("{v:.3e}")]);
-    }
-    out.push_str(&rt.render());
-    out
-}
-
 fn run_moments(
     args: &Args,
     ac: &Aircraft,
@@ -637,43 +409,7 @@ fn run_moments(
     let m = tr
         .moments_only(&cfg.cond, alpha, beta, throttle)
         .map_err(|e| trim_error(e, fmt))?;
-    let out = match fmt {
-        Format::Json => {
-            let j = json!({
-                "version": env!("CARGO_PKG_VERSION"),
-                "vehicle": ac.name,
-                "condition": {"airspeed_m_s": cfg.cond.airspeed_m_s, "altitude_m": cfg.cond.altitude_m,
-                              "alpha_deg": alpha.to_degrees(), "beta_deg": beta.to_degrees(), "throttle": throttle},
-                "elevator_deg": m.elevator_rad.to_degrees(),
-                "aileron_deg": m.aileron_rad.to_degrees(),
-                "rudder_deg": m.rudder_rad.to_degrees(),
-                "residual_moment_n_m": [m.moment_body_n_m.x, m.moment_body_n_m.y, m.moment_body_n_m.z],
-            });
-            serde_json::to_string_pretty(&j).expect("plain JSON") + "\n"
-        }
-        _ => {
-            let mut t = Table::new(["quantity", "value"]).with_title(format!(
-                "{} — zero-moment deflections at alpha {} deg, beta {} deg, {} m/s",
-                ac.name,
-                num(alpha.to_degrees(), 4),
-                num(beta.to_degrees(), 4),
-                num(cfg.cond.airspeed_m_s, 5)
-            ));
-            t.push([
-                "elevator_deg".to_string(),
-                num(m.elevator_rad.to_degrees(), 6),
-            ]);
-            t.push([
-                "aileron_deg".to_string(),
-                num(m.aileron_rad.to_degrees(), 6),
-            ]);
-            t.push(["rudder_deg".to_string(), num(m.rudder_rad.to_degrees(), 6)]);
-            t.push(["l_n_m".to_string(), format!("{:.3e}", m.moment_body_n_m.x)]);
-            t.push(["m_n_m".to_string(), format!("{:.3e}", m.moment_body_n_m.y)]);
-            t.push(["n_n_m".to_string(), format!("{:.3e}", m.moment_body_n_m.z)]);
-            t.render()
-        }
-    };
+    let report = moments_report(ac, &cfg.cond, alpha, beta, throttle, &m);
     for cm in &m.margins {
         if cm.margin < 0.0 {
             eprintln!(
@@ -685,7 +421,14 @@ fn run_moments(
             );
         }
     }
-    write_stdout(&out)?;
+    // A moments-only trim has no CSV row of its own: `--format csv` prints the table, as
+    // before.
+    let fmt = if fmt == Format::Csv {
+        Format::Table
+    } else {
+        fmt
+    };
+    emit(&report, fmt, View::default())?;
     Ok(Outcome::Success)
 }
 
@@ -910,6 +653,8 @@ mod tests {
 
     #[test]
     fn round_off_angles_print_as_zero_and_real_ones_do_not() {
+        use crate::report::views::trim::solver_zero_deg;
+        let table_deg = |x_rad: f64| solver_zero_deg(x_rad.to_degrees());
         assert_eq!(table_deg(1.2e-16), 0.0);
         assert_eq!(table_deg(-9e-13), 0.0);
         // 1e-10 rad is a real (if tiny) angle: kept

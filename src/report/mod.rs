@@ -2,4 +2,7 @@
 
 pub mod output;
 pub mod plot;
+pub mod render;
+pub mod schema;
 pub mod table;
+pub mod views;

@@ -9,6 +9,7 @@ mod orient;
 mod performance;
 mod plots;
 mod polars;
+mod report;
 mod rocket;
 mod rocket_6dof;
 mod svg;

@@ -522,3 +522,258 @@ mod tests {
         assert_eq!(c.points.len(), 27);
     }
 }
+
+/// Relative step-size convergence of the reported time to climb.
+const REPORT_RTOL: f64 = 1e-6;
+/// Speeds of each rate-of-climb curve (`--curves`, `--plot`), V_y and V_x added.
+pub const CURVE_POINTS: usize = 61;
+/// Most altitudes of the table against altitude.
+const MAX_TABLE_ALTITUDES: usize = 100_000;
+/// Speeds of the reported rate of climb against airspeed at the start altitude.
+const SPEED_ROWS: usize = 12;
+
+/// Rate of climb at one speed at the start altitude (JSON `rate_of_climb`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
+pub struct ClimbSpeedRow {
+    pub airspeed_m_s: f64,
+    pub power_available_w: f64,
+    pub power_required_w: f64,
+    pub rate_of_climb_m_s: f64,
+}
+
+/// The best climb at one altitude (JSON `altitudes`, the `-o` CSV); time, fuel and
+/// distance from the start altitude where the climb was integrated.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
+pub struct ClimbAltitudeRow {
+    pub altitude_m: f64,
+    pub stall_speed_m_s: Option<f64>,
+    pub best_rate_airspeed_m_s: f64,
+    pub max_rate_of_climb_m_s: f64,
+    pub best_angle_airspeed_m_s: f64,
+    pub max_climb_angle_deg: f64,
+    pub time_s: Option<f64>,
+    pub fuel_kg: Option<f64>,
+    pub distance_m: Option<f64>,
+}
+
+/// The result of `flightmech climb`.
+#[derive(Clone, Debug, serde::Serialize, schemars::JsonSchema)]
+pub struct ClimbReport {
+    #[serde(flatten)]
+    pub echo: super::Echo,
+    /// Start altitude (ISA geopotential), m.
+    pub altitude_m: f64,
+    /// 1-g stall speed at the start altitude.
+    pub stall_speed_m_s: Option<f64>,
+    /// V_y (true).
+    pub best_rate_airspeed_m_s: f64,
+    pub max_rate_of_climb_m_s: f64,
+    /// V_x (true).
+    pub best_angle_airspeed_m_s: f64,
+    pub max_climb_angle_deg: f64,
+    /// V_x is limited by the stall speed.
+    pub best_angle_at_stall: bool,
+    /// RC = 0.
+    pub absolute_ceiling_m: Option<f64>,
+    /// RC = 0.508 m/s (100 ft/min).
+    pub service_ceiling_m: Option<f64>,
+    pub to_altitude_m: Option<f64>,
+    pub time_to_climb_s: Option<f64>,
+    pub fuel_to_climb_kg: Option<f64>,
+    /// RK4 steps of the converged time-to-climb integral.
+    pub time_to_climb_steps: Option<usize>,
+    pub distance_to_climb_m: Option<f64>,
+    pub assumptions: Vec<String>,
+    /// Rate of climb against true airspeed at the start altitude (stall … top speed).
+    pub rate_of_climb: Vec<ClimbSpeedRow>,
+    /// Best climb against altitude, start altitude up to the absolute ceiling.
+    pub altitudes: Vec<ClimbAltitudeRow>,
+}
+
+/// The report and what the plots and `--curves` draw from.
+#[derive(Clone, Debug)]
+pub struct ClimbAnalysis {
+    pub report: ClimbReport,
+    pub ceilings: Ceilings,
+    /// The optimum at each table altitude.
+    pub optima: Vec<ClimbOptimum>,
+    /// Rate of climb against speed at each table altitude (only when asked for).
+    pub curves: Vec<ClimbCurve>,
+    /// The integrated climb through the table altitudes and the target.
+    pub profile: Vec<ClimbProgress>,
+}
+
+/// What `flightmech climb` computes: the best climb at `altitude_m`, the ceilings, the climb
+/// to `to_altitude_m` (default the service ceiling) flown at V_y, and the best climb every
+/// `step_m` up to the absolute ceiling (with the rate-of-climb curves if `curves`).
+/// Infeasible when the target is at or above the absolute ceiling.
+pub fn climb_report(
+    model: &PerformanceModel,
+    echo: super::Echo,
+    altitude_m: f64,
+    step_m: f64,
+    to_altitude_m: Option<f64>,
+    curves: bool,
+    max_mach: f64,
+) -> Result<ClimbAnalysis, PerfError> {
+    let (m, h0) = (echo.mass_kg, altitude_m);
+    if !(step_m > 0.0) {
+        return Err(PerfError::Input("--altitude-step must be positive".into()));
+    }
+    let here = climb_optimum(model, m, h0)?;
+    let ceil = ceilings(model, m)?;
+    let target = to_altitude_m.or(ceil.service_m);
+    check_target(target, &ceil, &here, m, h0)?;
+    // Table altitudes, up to the absolute ceiling.
+    let top = ceil.absolute_m.unwrap_or(h0 + 20_000.0);
+    let n = ((top - h0) / step_m).ceil().max(0.0) + 1.0;
+    if n > MAX_TABLE_ALTITUDES as f64 {
+        return Err(PerfError::Input(format!(
+            "--altitude-step {step_m} m gives {n:.0} altitudes up to {top:.0} m; at most \
+             {MAX_TABLE_ALTITUDES} are allowed (use a larger step)"
+        )));
+    }
+    let alts: Vec<f64> = (0..n as usize)
+        .scan(h0, |h, _| {
+            let v = *h;
+            *h += step_m;
+            Some(v)
+        })
+        .filter(|&h| h < top)
+        .collect();
+    let profile = profile_through(model, m, h0, &alts, target, &ceil, &here)?;
+    let progress = target.and_then(|t| profile.iter().find(|p| p.altitude_m == t).copied());
+    let (mut optima, mut curve_list, mut rows) = (Vec::new(), Vec::new(), Vec::new());
+    for &h in &alts {
+        let o = if curves {
+            let c = rate_of_climb_curve(model, m, h, CURVE_POINTS)?;
+            let o = c.optimum;
+            curve_list.push(c);
+            o
+        } else {
+            climb_optimum(model, m, h)?
+        };
+        let p = profile.iter().find(|p| p.altitude_m == h);
+        rows.push(ClimbAltitudeRow {
+            altitude_m: h,
+            stall_speed_m_s: o.stall_speed_m_s,
+            best_rate_airspeed_m_s: o.best_rate_airspeed_m_s,
+            max_rate_of_climb_m_s: o.max_rate_of_climb_m_s,
+            best_angle_airspeed_m_s: o.best_angle_airspeed_m_s,
+            max_climb_angle_deg: o.max_climb_angle_rad.to_degrees(),
+            time_s: p.map(|p| p.time_s),
+            fuel_kg: p.map(|p| p.fuel_kg),
+            distance_m: p.map(|p| p.distance_m),
+        });
+        optima.push(o);
+    }
+    let air = model.atmosphere.air(h0)?;
+    let (lo, hi) = model.speed_bounds(m, 1.0, &air);
+    let mut rate_of_climb = Vec::new();
+    for v in linspace(lo, hi, SPEED_ROWS) {
+        if let Some(c) = climb_point(model, m, v, &air)? {
+            rate_of_climb.push(ClimbSpeedRow {
+                airspeed_m_s: v,
+                power_available_w: c.power_available_w,
+                power_required_w: c.power_required_w,
+                rate_of_climb_m_s: c.rate_of_climb_m_s,
+            });
+        }
+    }
+    let report = ClimbReport {
+        echo,
+        altitude_m: h0,
+        stall_speed_m_s: here.stall_speed_m_s,
+        best_rate_airspeed_m_s: here.best_rate_airspeed_m_s,
+        max_rate_of_climb_m_s: here.max_rate_of_climb_m_s,
+        best_angle_airspeed_m_s: here.best_angle_airspeed_m_s,
+        max_climb_angle_deg: here.max_climb_angle_rad.to_degrees(),
+        best_angle_at_stall: here.best_angle_at_stall,
+        absolute_ceiling_m: ceil.absolute_m,
+        service_ceiling_m: ceil.service_m,
+        to_altitude_m: target,
+        time_to_climb_s: progress.map(|p| p.time_s),
+        fuel_to_climb_kg: progress.map(|p| p.fuel_kg),
+        time_to_climb_steps: progress.map(|p| p.steps),
+        distance_to_climb_m: progress.map(|p| p.distance_m),
+        assumptions: vec![
+            "steady climb, small-angle L = W: RC = (P_available - P_required)/W".into(),
+            "full throttle; still air; W = m*g0; kinetic-energy change neglected".into(),
+            "time, fuel and distance: flown at V_y, mass falling as fuel burns (RK4 in altitude, step halved to 1e-6)".into(),
+            format!("speeds searched from the stall speed to min(V_NE, Mach {max_mach})"),
+        ],
+        rate_of_climb,
+        altitudes: rows,
+    };
+    Ok(ClimbAnalysis {
+        report,
+        ceilings: ceil,
+        optima,
+        curves: curve_list,
+        profile,
+    })
+}
+
+/// The target must lie below the absolute ceiling and above the start.
+fn check_target(
+    target: Option<f64>,
+    ceil: &Ceilings,
+    here: &ClimbOptimum,
+    m: f64,
+    h0: f64,
+) -> Result<(), PerfError> {
+    let Some(h1) = target else {
+        return Ok(());
+    };
+    if let Some(abs) = ceil.absolute_m {
+        if h1 >= abs {
+            return Err(PerfError::Infeasible(format!(
+                "{h1:.0} m is at or above the absolute ceiling, {abs:.0} m, at {m:.1} kg: \
+                 the aircraft cannot climb there"
+            )));
+        }
+    } else if here.max_rate_of_climb_m_s <= 0.0 {
+        return Err(PerfError::Infeasible(format!(
+            "no rate of climb at {h0:.0} m with {m:.1} kg (RC_max = {:.3} m/s)",
+            here.max_rate_of_climb_m_s
+        )));
+    }
+    if h1 <= h0 {
+        return Err(PerfError::Input(format!(
+            "--to-altitude ({h1:.1} m) must be above the start altitude ({h0:.1} m)"
+        )));
+    }
+    Ok(())
+}
+
+/// One integration serves the table and the target: through every table altitude up to
+/// max(target, service ceiling), and the target itself. (The integral diverges
+/// logarithmically at the absolute ceiling, so rows above are left without times.)
+fn profile_through(
+    model: &PerformanceModel,
+    m: f64,
+    h0: f64,
+    alts: &[f64],
+    target: Option<f64>,
+    ceil: &Ceilings,
+    here: &ClimbOptimum,
+) -> Result<Vec<ClimbProgress>, PerfError> {
+    let reach = match (target, ceil.service_m) {
+        (Some(t), Some(sc)) => t.max(sc),
+        (Some(t), None) => t,
+        (None, Some(sc)) => sc,
+        (None, None) => h0,
+    };
+    let mut prof_alts: Vec<f64> = alts.iter().copied().filter(|&h| h <= reach).collect();
+    if let Some(t) = target {
+        if !prof_alts.contains(&t) {
+            prof_alts.push(t);
+            prof_alts.sort_by(f64::total_cmp);
+        }
+    }
+    if prof_alts.len() >= 2 && here.max_rate_of_climb_m_s > 0.0 {
+        climb_profile(model, m, &prof_alts, REPORT_RTOL)
+    } else {
+        Ok(Vec::new())
+    }
+}

@@ -658,3 +658,182 @@ mod tests {
         assert!(matches!(breguet(&m, &no_fuel), Err(PerfError::Input(_))));
     }
 }
+
+/// One speed of the range sweep as reported (JSON `sweep`, the `-o` CSV); `null` where
+/// level flight is impossible at that speed.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
+pub struct RangeSweepRow {
+    pub airspeed_m_s: f64,
+    pub mach: Option<f64>,
+    pub cl: Option<f64>,
+    pub cd: Option<f64>,
+    pub lift_to_drag: Option<f64>,
+    pub drag_n: Option<f64>,
+    pub thrust_available_n: Option<f64>,
+    /// Throttle setting 0…1.
+    pub throttle: Option<f64>,
+    pub fuel_flow_kg_s: Option<f64>,
+    pub specific_range_m_kg: Option<f64>,
+    pub range_m: Option<f64>,
+    pub endurance_s: Option<f64>,
+    pub range_constant_altitude_m: Option<f64>,
+    pub endurance_constant_altitude_s: Option<f64>,
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+impl From<&RangeRow> for RangeSweepRow {
+    fn from(r: &RangeRow) -> Self {
+        let p = &r.point;
+        RangeSweepRow {
+            airspeed_m_s: p.airspeed_m_s,
+            mach: finite(p.mach),
+            cl: finite(p.cl),
+            cd: finite(p.cd),
+            lift_to_drag: finite(p.lift_to_drag),
+            drag_n: finite(p.drag_n),
+            thrust_available_n: finite(p.thrust_available_n),
+            throttle: finite(p.throttle),
+            fuel_flow_kg_s: if p.feasible() {
+                finite(p.fuel_flow_kg_s)
+            } else {
+                None
+            },
+            specific_range_m_kg: finite(r.specific_range_m_kg),
+            range_m: finite(r.range_m),
+            endurance_s: finite(r.endurance_s),
+            range_constant_altitude_m: finite(r.range_constant_altitude_m),
+            endurance_constant_altitude_s: finite(r.endurance_constant_altitude_s),
+        }
+    }
+}
+
+/// The result of `flightmech range`: Breguet and the integrated cruise at one speed, the
+/// best-range and best-endurance speeds, and range against speed.
+#[derive(Clone, Debug, serde::Serialize, schemars::JsonSchema)]
+pub struct RangeReport {
+    #[serde(flatten)]
+    pub echo: super::Echo,
+    pub altitude_m: f64,
+    /// Cruise true airspeed, m/s.
+    pub airspeed_m_s: f64,
+    pub mach: f64,
+    /// Fuel burned in the cruise.
+    pub fuel_kg: f64,
+    pub mass_end_kg: f64,
+    pub cl_start: f64,
+    pub cd_start: f64,
+    pub lift_to_drag_start: f64,
+    pub drag_start_n: f64,
+    /// Throttle setting 0…1 at the start.
+    pub throttle_start: f64,
+    pub fuel_flow_start_kg_s: f64,
+    /// Breguet, start-of-cruise L/D.
+    pub range_m: f64,
+    pub endurance_s: f64,
+    /// Integrated at constant altitude and airspeed.
+    pub range_constant_altitude_m: f64,
+    pub endurance_constant_altitude_s: f64,
+    pub range_difference_percent: f64,
+    /// Closed form at constant altitude and airspeed (parabolic polars only).
+    pub range_constant_altitude_closed_form_m: Option<f64>,
+    /// Mass steps of the converged cruise integral.
+    pub cruise_integration_steps: usize,
+    pub best_range_airspeed_m_s: f64,
+    pub max_specific_range_m_kg: f64,
+    pub range_at_best_range_airspeed_m: f64,
+    pub best_endurance_airspeed_m_s: f64,
+    pub min_fuel_flow_kg_s: f64,
+    pub endurance_at_best_endurance_airspeed_s: f64,
+    pub assumptions: Vec<String>,
+    /// Range against true airspeed, stall speed to the top speed, at the start weight.
+    pub sweep: Vec<RangeSweepRow>,
+}
+
+/// Relative tolerance of the cruise integral's step-size convergence.
+const REPORT_RTOL: f64 = 1e-9;
+
+/// What `flightmech range` computes for `cruise` (at the best-range speed if `optimum`):
+/// Breguet, the cruise integrated at constant altitude and airspeed, the closed form, the
+/// speed optima, and the sweep at `points` speeds.
+pub fn range_report(
+    model: &PerformanceModel,
+    echo: super::Echo,
+    cruise: Cruise,
+    optimum: bool,
+    points: usize,
+) -> Result<RangeReport, PerfError> {
+    let optima = speed_optima(model, cruise.mass_start_kg, cruise.altitude_m)?;
+    let cruise = Cruise {
+        airspeed_m_s: if optimum {
+            optima.best_range.x
+        } else {
+            cruise.airspeed_m_s
+        },
+        ..cruise
+    };
+    let b = breguet(model, &cruise)?;
+    let program = CruiseProgram::ConstantAltitudeAirspeed;
+    let integ = integrate_cruise(model, &cruise, program, REPORT_RTOL)?;
+    let closed = closed_form(model, &cruise, program)?;
+    let at = |v: f64| {
+        breguet(
+            model,
+            &Cruise {
+                airspeed_m_s: v,
+                ..cruise
+            },
+        )
+    };
+    let range_best_m = at(optima.best_range.x)?.range_m;
+    let endurance_best_s = at(optima.best_endurance.x)?.endurance_s;
+    let air = model.atmosphere.air(cruise.altitude_m)?;
+    let (lo, hi) = model.speed_bounds(cruise.mass_start_kg, 1.0, &air);
+    let speeds = super::solve::linspace(lo, hi, points);
+    let sweep = range_sweep(model, &cruise, &speeds, 1e-7)?;
+    let mut notes: Vec<String> = [
+        "still air, flat Earth, W = m*g0, thrust = drag along the flight path",
+        "range_m and endurance_s: Breguet with the start-of-cruise L/D (jet: constant CL and V, i.e. a cruise climb; propeller: constant CL; propeller endurance: constant CL and altitude)",
+        "range_constant_altitude_m: fuel burned step by step at constant altitude and airspeed, drag re-evaluated at each weight",
+        "constant TSFC/PSFC and propeller efficiency; no climb, descent or reserves",
+    ]
+    .map(String::from)
+    .to_vec();
+    if optima.best_range.on_bound || optima.best_endurance.on_bound {
+        notes.push("an optimum speed lies on the edge of the feasible speeds".into());
+    }
+    if b.start.clamped {
+        notes.push("a polar was clamped at the edge of its table".into());
+    }
+    Ok(RangeReport {
+        echo,
+        altitude_m: cruise.altitude_m,
+        airspeed_m_s: cruise.airspeed_m_s,
+        mach: b.start.mach,
+        fuel_kg: cruise.fuel_kg,
+        mass_end_kg: cruise.mass_end_kg(),
+        cl_start: b.start.cl,
+        cd_start: b.start.cd,
+        lift_to_drag_start: b.start.lift_to_drag,
+        drag_start_n: b.start.drag_n,
+        throttle_start: b.start.throttle,
+        fuel_flow_start_kg_s: b.start.fuel_flow_kg_s,
+        range_m: b.range_m,
+        endurance_s: b.endurance_s,
+        range_constant_altitude_m: integ.range_m,
+        endurance_constant_altitude_s: integ.endurance_s,
+        range_difference_percent: 100.0 * (integ.range_m - b.range_m) / b.range_m,
+        range_constant_altitude_closed_form_m: closed.map(|c| c.0),
+        cruise_integration_steps: integ.intervals,
+        best_range_airspeed_m_s: optima.best_range.x,
+        max_specific_range_m_kg: optima.best_range.value,
+        range_at_best_range_airspeed_m: range_best_m,
+        best_endurance_airspeed_m_s: optima.best_endurance.x,
+        min_fuel_flow_kg_s: 1.0 / optima.best_endurance.value,
+        endurance_at_best_endurance_airspeed_s: endurance_best_s,
+        assumptions: notes,
+        sweep: sweep.iter().map(RangeSweepRow::from).collect(),
+    })
+}

@@ -387,3 +387,146 @@ mod tests {
         assert!(best.value > 0.0 && best.x > 0.0);
     }
 }
+
+/// One row of the turn envelope as reported (JSON `envelope`, the `-o` CSV): the sustained
+/// and instantaneous load factor, rate and radius, `null` where level flight is impossible.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
+pub struct TurnEnvelopeRow {
+    pub airspeed_m_s: f64,
+    pub sustained_load_factor: Option<f64>,
+    pub sustained_turn_rate_deg_s: Option<f64>,
+    pub sustained_radius_m: Option<f64>,
+    /// What caps the sustained turn (`thrust`, `CL_max`, `structural limit`).
+    pub sustained_limit: Option<String>,
+    pub instantaneous_load_factor: Option<f64>,
+    pub instantaneous_turn_rate_deg_s: Option<f64>,
+    pub instantaneous_radius_m: Option<f64>,
+    pub instantaneous_limit: Option<String>,
+}
+
+impl From<&EnvelopeRow> for TurnEnvelopeRow {
+    fn from(r: &EnvelopeRow) -> Self {
+        let part = |x: Option<(f64, f64, f64, TurnLimit)>| {
+            (
+                x.map(|x| x.0),
+                x.map(|x| x.1.to_degrees()),
+                x.map(|x| x.2).filter(|r| r.is_finite()),
+                x.map(|x| x.3.name().to_string()),
+            )
+        };
+        let (sn, sw, sr, sl) = part(r.sustained);
+        let (i_n, iw, ir, il) = part(r.instantaneous);
+        TurnEnvelopeRow {
+            airspeed_m_s: r.airspeed_m_s,
+            sustained_load_factor: sn,
+            sustained_turn_rate_deg_s: sw,
+            sustained_radius_m: sr,
+            sustained_limit: sl,
+            instantaneous_load_factor: i_n,
+            instantaneous_turn_rate_deg_s: iw,
+            instantaneous_radius_m: ir,
+            instantaneous_limit: il,
+        }
+    }
+}
+
+/// The result of `flightmech turn`: the requested level turn, the corner speed and the best
+/// turn rates, and the envelope against speed. Angles in degrees (`_deg`, `_deg_s`).
+#[derive(Clone, Debug, serde::Serialize, schemars::JsonSchema)]
+pub struct TurnReport {
+    #[serde(flatten)]
+    pub echo: super::Echo,
+    /// ISA geopotential altitude, m.
+    pub altitude_m: f64,
+    /// True airspeed, m/s.
+    pub airspeed_m_s: f64,
+    /// n = L/W = 1/cos(bank), g.
+    pub load_factor: f64,
+    pub bank_deg: f64,
+    pub radius_m: f64,
+    pub turn_rate_deg_s: f64,
+    pub time_for_360_s: f64,
+    /// Stall speed in the turn, V_s·√n.
+    pub stall_speed_m_s: Option<f64>,
+    /// Stall speed wings level (1 g).
+    pub stall_speed_1g_m_s: Option<f64>,
+    pub stall_speed_ratio: Option<f64>,
+    pub cl: f64,
+    pub drag_n: f64,
+    pub thrust_available_n: f64,
+    /// Full-throttle thrust ≥ drag.
+    pub sustainable: bool,
+    /// (T − D)·V/W.
+    pub specific_excess_power_m_s: f64,
+    pub load_factor_limit: Option<f64>,
+    pub corner_speed_m_s: Option<f64>,
+    pub max_instantaneous_turn_rate_deg_s: Option<f64>,
+    pub max_sustained_turn_rate_deg_s: Option<f64>,
+    pub max_sustained_turn_rate_airspeed_m_s: Option<f64>,
+    pub assumptions: Vec<String>,
+    /// The envelope against true airspeed, stall speed to the top speed.
+    pub envelope: Vec<TurnEnvelopeRow>,
+}
+
+/// What `flightmech turn` computes: the level turn at `airspeed_m_s` and `load_factor`, the
+/// corner speed (V* = V_s·√n_max), the best instantaneous and sustained turn rates, and the
+/// envelope at `points` speeds from the 1-g stall speed to the top speed.
+pub fn turn_report(
+    model: &PerformanceModel,
+    echo: super::Echo,
+    air: &Air,
+    altitude_m: f64,
+    airspeed_m_s: f64,
+    load_factor: f64,
+    points: usize,
+) -> Result<TurnReport, PerfError> {
+    let m = echo.mass_kg;
+    let turn = level_turn(model, m, airspeed_m_s, load_factor, air)?;
+    let corner = corner_speed_m_s(model, m, air);
+    let best = if model.has_engine() {
+        max_sustained_turn_rate(model, m, air)?
+    } else {
+        None
+    };
+    let inst_at_corner = corner
+        .and_then(|vc| instantaneous_load_factor(model, m, vc, air).map(|(n, _)| (vc, n)))
+        .map(|(vc, n)| turn_rate_rad_s(vc, n).to_degrees());
+    let (lo, hi) = model.speed_bounds(m, 1.0, air);
+    let speeds = super::solve::linspace(lo, hi, points);
+    let envelope = turn_envelope(model, m, air, &speeds)?;
+    Ok(TurnReport {
+        echo,
+        altitude_m,
+        airspeed_m_s,
+        load_factor,
+        bank_deg: turn.bank_rad.to_degrees(),
+        radius_m: turn.radius_m,
+        turn_rate_deg_s: turn.turn_rate_rad_s.to_degrees(),
+        time_for_360_s: 2.0 * std::f64::consts::PI / turn.turn_rate_rad_s,
+        stall_speed_m_s: turn.stall_speed_turn_m_s,
+        stall_speed_1g_m_s: turn.stall_speed_m_s,
+        stall_speed_ratio: turn
+            .stall_speed_m_s
+            .zip(turn.stall_speed_turn_m_s)
+            .map(|(a, b)| b / a),
+        cl: turn.point.cl,
+        drag_n: turn.point.drag_n,
+        thrust_available_n: turn.point.thrust_available_n,
+        sustainable: turn.sustainable,
+        specific_excess_power_m_s: turn.specific_excess_power_m_s,
+        load_factor_limit: model.load_factor_limit,
+        corner_speed_m_s: corner,
+        max_instantaneous_turn_rate_deg_s: inst_at_corner,
+        max_sustained_turn_rate_deg_s: best.map(|b| b.value.to_degrees()),
+        max_sustained_turn_rate_airspeed_m_s: best.map(|b| b.x),
+        assumptions: [
+            "steady, level, coordinated turn at constant altitude and airspeed; still air",
+            "n = L/W = 1/cos(bank); R = V^2/(g0 sqrt(n^2-1)); omega = g0 sqrt(n^2-1)/V",
+            "stall speed from CL_max, constant with speed (no Mach or Reynolds effect)",
+            "sustained: full-throttle thrust = drag at lift n*W",
+        ]
+        .map(String::from)
+        .to_vec(),
+        envelope: envelope.iter().map(TurnEnvelopeRow::from).collect(),
+    })
+}
