@@ -56,6 +56,9 @@ pub struct Args {
     pub sweep_airspeed: Option<String>,
     #[command(flatten)]
     pub output: Box<OutputArgs>,
+    /// Also print every number of the result (the JSON's keys, SI) below the tables.
+    #[arg(long)]
+    pub wide: bool,
     /// With --sweep-airspeed: α, θ, elevator and throttle against airspeed as an SVG chart.
     #[command(flatten)]
     pub plot: PlotArgs,
@@ -257,6 +260,12 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
              point, and its numbers are the table)",
         ));
     }
+    if args.wide && (args.sweep_airspeed.is_some() || args.moments_only) {
+        return Err(bad(
+            "--wide adds every number of one trim to its tables; a sweep and --moments-only \
+             print all of theirs already",
+        ));
+    }
     let ac = load_aircraft(&args.vehicle).map_err(CliError::input)?;
     for w in &ac.warnings {
         eprintln!("warning: {}: {}", w.location, w.message);
@@ -319,7 +328,11 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         let (h, r) = csv_row(&res, &st);
         write_stdout(&format!("{}\n{}\n", h.join(","), r.join(",")))?;
     } else {
-        emit(&trim_report(&ac, &res, &st), fmt, View::default())?;
+        let view = View {
+            wide: args.wide,
+            ..View::default()
+        };
+        emit(&trim_report(&ac, &res, &st), fmt, view)?;
     }
     Ok(Outcome::Success)
 }

@@ -512,6 +512,45 @@ fn capitalise(s: &str) -> String {
     }
 }
 
+/// Every number of the report, one row per JSON path (`condition.mass_kg`,
+/// `control_margins[1].margin_deg`), SI as in the JSON, by the precision rule with the kind
+/// its key implies: the `--wide` detail of a report whose tables show a selection.
+pub fn detail_table<R: Serialize + ?Sized>(report: &R) -> Table {
+    fn walk(v: &Value, path: String, t: &mut Table) {
+        match v {
+            Value::Number(n) => {
+                let x = n.as_f64().unwrap_or(f64::NAN);
+                let key = path.rsplit('.').next().unwrap_or(&path);
+                let kind = if n.is_u64() || n.is_i64() {
+                    Kind::Count
+                } else {
+                    Kind::from_key(key).unwrap_or(Kind::Ratio)
+                };
+                t.push([path.clone(), format(x, kind, Units::Si)]);
+            }
+            Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .for_each(|(i, x)| walk(x, format!("{path}[{i}]"), t)),
+            Value::Object(m) => m.iter().for_each(|(k, x)| {
+                let p = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+                walk(x, p, t)
+            }),
+            _ => {}
+        }
+    }
+    let mut t =
+        Table::new(["JSON key", "value (SI)"]).with_title("\nEvery number (as in the JSON)");
+    if let Ok(v) = serde_json::to_value(report) {
+        walk(&v, String::new(), &mut t);
+    }
+    t
+}
+
 /// The one-row summary CSV (`--format csv`): the report's scalar fields (lists and arrays
 /// of rows left out), SI, full precision (shortest round-trip form), an empty
 /// cell for a value that does not exist.

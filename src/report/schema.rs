@@ -19,7 +19,15 @@ struct Envelope<R> {
 }
 
 /// The commands whose output has a published schema.
-pub const COMMANDS: [&str; 4] = ["atmosphere", "turn", "climb", "range"];
+/// `trim_moments` is the output of `trim --moments-only`.
+pub const COMMANDS: [&str; 6] = [
+    "atmosphere",
+    "turn",
+    "climb",
+    "range",
+    "trim",
+    "trim_moments",
+];
 
 fn pretty<R: JsonSchema>(command: &str) -> String {
     let mut schema = schemars::schema_for!(Envelope<R>);
@@ -41,6 +49,8 @@ pub fn schema_json(command: &str) -> Option<String> {
         "turn" => pretty::<performance::turn::TurnReport>(command),
         "climb" => pretty::<performance::climb::ClimbReport>(command),
         "range" => pretty::<performance::range::RangeReport>(command),
+        "trim" => pretty::<crate::analysis::trim_report::TrimReport>(command),
+        "trim_moments" => pretty::<crate::analysis::trim_report::MomentsReport>("trim"),
         _ => return None,
     })
 }

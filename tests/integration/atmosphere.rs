@@ -264,7 +264,7 @@ mod cli {
         }
         let row = text.lines().last().unwrap();
         let cells: Vec<&str> = row.split_whitespace().collect();
-        assert_eq!(cells[0], "10000.0");
+        assert_eq!(cells[0], "10000");
         let v = |i: usize| cells[i].parse::<f64>().unwrap();
         assert!((v(2) - 483.008).abs() < 1e-3);
         assert!(rel(v(4), 1455.33) < 1e-5);

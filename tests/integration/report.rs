@@ -75,7 +75,18 @@ fn examples() -> Vec<Vec<&'static str>> {
         "4",
     ]);
     v.push(vec!["range", "aircraft/b747.toml", "--points", "4"]);
+    v.push(vec!["trim", "aircraft/aerosonde.toml"]);
+    v.push(vec!["trim", "aircraft/lab4.toml", "--bank", "30 deg"]);
     v
+}
+
+/// The schema file of an example: `trim --moments-only` has its own.
+fn schema_name(args: &[&str]) -> String {
+    if args.contains(&"--moments-only") {
+        "trim_moments".into()
+    } else {
+        args[0].into()
+    }
 }
 
 fn json_of(args: &[&str]) -> Value {
@@ -87,7 +98,14 @@ fn json_of(args: &[&str]) -> Value {
 #[test]
 fn json_output_validates_against_the_published_schema() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for c in ["atmosphere", "turn", "climb", "range"] {
+    for c in [
+        "atmosphere",
+        "turn",
+        "climb",
+        "range",
+        "trim",
+        "trim_moments",
+    ] {
         let file = root.join(format!("docs/schema/{c}.json"));
         let published =
             std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
@@ -97,9 +115,18 @@ fn json_output_validates_against_the_published_schema() {
             "docs/schema/{c}.json is stale: regenerate it with `flightmech schema all -o docs/schema`"
         );
     }
-    for args in examples() {
+    let mut all = examples();
+    all.push(vec![
+        "trim",
+        "aircraft/aerosonde.toml",
+        "--moments-only",
+        "--alpha",
+        "2 deg",
+    ]);
+    for args in all {
         let schema: Value = serde_json::from_str(
-            &std::fs::read_to_string(root.join(format!("docs/schema/{}.json", args[0]))).unwrap(),
+            &std::fs::read_to_string(root.join(format!("docs/schema/{}.json", schema_name(&args))))
+                .unwrap(),
         )
         .unwrap();
         let validator = jsonschema::validator_for(&schema).unwrap();
@@ -216,9 +243,18 @@ fn same_numbers_in_json_table_and_csv() {
             }
             // A table cell rounds v to its printed digits (1e-12 relative for the binary
             // representation of the printed decimal).
-            let found = printed
-                .iter()
-                .any(|(s, x)| (x - v).abs() <= half_ulp(s) * (1.0 + 1e-9) + 1e-12 * v.abs());
+            // Distances flown (`_m` keys of kind Distance) print in km in SI tables.
+            let scales: &[f64] = if path.ends_with("_m") {
+                &[1.0, 1e-3]
+            } else {
+                &[1.0]
+            };
+            let found = scales.iter().any(|k| {
+                let v = v * k;
+                printed
+                    .iter()
+                    .any(|(s, x)| (x - v).abs() <= half_ulp(s) * (1.0 + 1e-9) + 1e-12 * v.abs())
+            });
             assert!(
                 found,
                 "{args:?}: JSON {path} = {v} is not in the table:\n{table}"
@@ -231,6 +267,9 @@ fn same_numbers_in_json_table_and_csv() {
 /// The CSV carries the summary scalars (`--format csv`; atmosphere: its rows) and the sweep
 /// rows (`-o`) at full precision: the same f64 as the JSON, bit for bit.
 fn check_csv(args: &[&str], json: &Value, dir: &Path) {
+    if args[0] == "trim" {
+        return check_trim_csv(args, json);
+    }
     let path = dir.join("rows.csv");
     let mut a = args.to_vec();
     let p = path.to_str().unwrap();
@@ -307,4 +346,33 @@ fn check_csv(args: &[&str], json: &Value, dir: &Path) {
         n, scalars,
         "{args:?}: the summary CSV lacks a number of the JSON"
     );
+}
+
+/// `trim --format csv`: one row, 13 significant digits (`{:.12e}`, the 0.1.0 format); its
+/// columns are JSON keys or named after them.
+fn check_trim_csv(args: &[&str], json: &Value) {
+    let mut a = args.to_vec();
+    a.extend(["--format", "csv"]);
+    let text = ok(&a);
+    let mut rdr = csv::Reader::from_reader(text.as_bytes());
+    let header = rdr.headers().unwrap().clone();
+    let row = rdr.records().next().unwrap().unwrap();
+    for (k, cell) in header.iter().zip(row.iter()) {
+        let j = match k {
+            "tas_m_s" => &json["condition"]["airspeed_m_s"],
+            "altitude_m" => &json["condition"]["altitude_m"],
+            "q_pa" => &json["dynamic_pressure_pa"],
+            k if k.starts_with("residual_") => &json["residuals"][&k["residual_".len()..]],
+            k => &json[k],
+        };
+        let (x, v) = (
+            cell.parse::<f64>().unwrap(),
+            j.as_f64().unwrap_or_else(|| panic!("{k}")),
+        );
+        // 13 significant digits: half a unit in the 13th.
+        assert!(
+            (x - v).abs() <= 5e-13 * v.abs() + 1e-300,
+            "{args:?} {k}: CSV {x} JSON {v}"
+        );
+    }
 }

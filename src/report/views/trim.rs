@@ -2,7 +2,7 @@
 //! typed report), and the moments-only table.
 
 use crate::analysis::trim_report::{ControlMarginReport, MomentsReport, TrimReport};
-use crate::report::render::{Field, Render, View};
+use crate::report::render::{detail_table, Field, Render, View};
 use crate::report::table::{num, Table};
 
 /// An angle the solver left at round-off (|x| < 1e-12 rad, three orders below what the trim
@@ -33,13 +33,18 @@ impl Render for TrimReport {
         &[]
     }
 
-    fn tables(&self, _view: View) -> Vec<Table> {
-        vec![
+    /// `--wide` adds every number of the report (the tail-volume detail, the CG, ρ …).
+    fn tables(&self, view: View) -> Vec<Table> {
+        let mut t = vec![
             self.main_table(),
             self.margins_table(),
             self.stability_table(),
             self.residuals_table(),
-        ]
+        ];
+        if view.wide {
+            t.push(detail_table(self));
+        }
+        t
     }
 
     /// The tables follow each other without blank lines between them but their titles'.
