@@ -10,12 +10,12 @@
 
 use super::{CliError, Outcome};
 use crate::report::table::{num, Table};
+use crate::verify::report::verify_report;
 use crate::verify::{
     all_cases, matches, parse_references, CaseResult, References, Shape, Tolerance,
     REFERENCES_NAME, REFERENCES_TOML,
 };
 use clap::{Args as ClapArgs, ValueEnum};
-use serde_json::{json, Value};
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -78,7 +78,13 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         }
         VerifyFormat::Markdown => markdown(&results),
         VerifyFormat::Json => {
-            let mut s = serde_json::to_string_pretty(&to_json(&results, &args))
+            let references = args
+                .references
+                .as_ref()
+                .map(|p| p.display().to_string())
+                .unwrap_or_else(|| format!("{REFERENCES_NAME} (compiled in)"));
+            let report = verify_report(&results, references, args.case.clone());
+            let mut s = crate::report::output::to_json("verify", &report)
                 .map_err(|e| CliError::numerical(e.to_string()))?;
             s.push('\n');
             s
@@ -310,58 +316,6 @@ fn markdown(results: &[CaseResult]) -> String {
     }
     s.push_str(&format!("**{}.**\n", summary(results)));
     s
-}
-
-/// JSON number, or null when not finite.
-fn jn(v: f64) -> Value {
-    if v.is_finite() {
-        json!(v)
-    } else {
-        Value::Null
-    }
-}
-
-fn to_json(results: &[CaseResult], args: &Args) -> Value {
-    let cases: Vec<Value> = results
-        .iter()
-        .map(|r| {
-            let (kind, bound) = match r.reference.tolerance {
-                Tolerance::Absolute(b) => ("absolute", b),
-                Tolerance::Relative(b) => ("relative", b),
-            };
-            json!({
-                "id": r.id,
-                "group": r.group,
-                "quantity": r.quantity,
-                "unit": r.unit,
-                "source": r.reference.source,
-                "tolerance_kind": kind,
-                "tolerance": bound,
-                "reason": r.reference.reason,
-                "samples": r.samples,
-                "worst_label": r.worst.as_ref().map(|w| w.label.clone()),
-                "reference": r.worst.as_ref().map(|w| jn(w.reference)),
-                "ours": r.worst.as_ref().map(|w| jn(w.ours)),
-                "error": jn(r.error),
-                "pass": r.pass,
-                "failure": r.failure,
-            })
-        })
-        .collect();
-    json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "inputs": {
-            "references": args
-                .references
-                .as_ref()
-                .map(|p| p.display().to_string())
-                .unwrap_or_else(|| format!("{REFERENCES_NAME} (compiled in)")),
-            "case": args.case,
-        },
-        "passed": results.iter().filter(|r| r.pass).count(),
-        "total": results.len(),
-        "cases": cases,
-    })
 }
 
 fn list(refs: &References, pattern: Option<&str>) -> String {

@@ -20,13 +20,14 @@ struct Envelope<R> {
 
 /// The commands whose output has a published schema.
 /// `trim_moments` is the output of `trim --moments-only`.
-pub const COMMANDS: [&str; 6] = [
+pub const COMMANDS: [&str; 7] = [
     "atmosphere",
     "turn",
     "climb",
     "range",
     "trim",
     "trim_moments",
+    "verify",
 ];
 
 fn pretty<R: JsonSchema>(command: &str) -> String {
@@ -51,6 +52,7 @@ pub fn schema_json(command: &str) -> Option<String> {
         "range" => pretty::<performance::range::RangeReport>(command),
         "trim" => pretty::<crate::analysis::trim_report::TrimReport>(command),
         "trim_moments" => pretty::<crate::analysis::trim_report::MomentsReport>("trim"),
+        "verify" => pretty::<crate::verify::report::VerifyReport>(command),
         _ => return None,
     })
 }

@@ -13,6 +13,7 @@
 
 pub mod cases;
 pub mod references;
+pub mod report;
 pub mod round_earth;
 
 pub use references::{parse_references, CaseReference, References};
