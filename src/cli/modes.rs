@@ -8,13 +8,14 @@ use crate::analysis::modes::export;
 use crate::analysis::modes::flying_qualities::{self, Check, Spec};
 use crate::analysis::modes::linearise::{Axes, LinearModel, StepSizes};
 use crate::analysis::modes::naming::{Mode, ModeKind};
+use crate::analysis::modes::report::{modes_report, CgSweepSummary, MatricesFile, ModesReport};
 use crate::analysis::modes::response::{self, InputShape, ResponseSpec};
 use crate::analysis::modes::{analyse, AnalysisOptions, ModalAnalysis, ModesError};
 use crate::report::plot::{Figure, Legend, Panel, Series};
 use crate::report::table::{num, Table};
 use crate::units::{self, Dim};
 use clap::ValueEnum;
-use serde_json::{json, Value};
+use serde_json::Value;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -248,7 +249,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     let text = match args.output.format {
         Format::Table => render_table(&report),
         Format::Csv => render_csv(&report),
-        Format::Json => serde_json::to_string_pretty(&render_json(&report))
+        Format::Json => crate::report::output::to_json("modes", &report_json(&report))
             .map_err(|e| CliError::numerical(format!("JSON: {e}")))?,
     };
     let mut out = std::io::stdout().lock();
@@ -503,63 +504,18 @@ fn render_table(r: &Report) -> String {
     s
 }
 
-fn mode_json(m: &Mode) -> Value {
-    let c = &m.characteristics;
-    json!({
-        "name": m.name,
-        "kind": m.kind.label(),
-        "eigenvalue_re": c.eigenvalue_re,
-        "eigenvalue_im": c.eigenvalue_im,
-        "omega_n_rad_s": c.omega_n_rad_s,
-        "zeta": c.zeta,
-        "omega_d_rad_s": c.omega_d_rad_s,
-        "period_s": c.period_s,
-        "t_half_s": c.t_half_s,
-        "t_double_s": c.t_double_s,
-        "time_constant_s": c.time_constant_s,
-        "cycles_to_half": c.cycles_to_half,
-        "eigenvector": m.shape.iter().zip(&m.state_names).map(|(v, n)| json!({
-            "state": n, "magnitude": v.abs(), "phase_deg": v.arg().to_degrees()
-        })).collect::<Vec<_>>(),
-        "notes": m.notes,
-    })
-}
-
-fn render_json(r: &Report) -> Value {
-    let a = &r.analysis;
-    let mut j = json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "vehicle": r.vehicle,
-        "condition": r.condition,
-        "axes": axes_name(a.full.axes),
-        "longitudinal_states": a.longitudinal.states.iter().map(|s| s.name).collect::<Vec<_>>(),
-        "lateral_states": a.lateral.states.iter().map(|s| s.name).collect::<Vec<_>>(),
-        "eigenvector_scaling": "u/V, w/V, v/V (or alpha, beta, rad), p*b/2V, q*c/2V, r*b/2V, angles rad, positions*g/V^2; largest component 1 with phase 0",
-        "modes": a.modes().map(mode_json).collect::<Vec<_>>(),
-        "approximations": r.approximations.iter().map(|ap| json!({
-            "mode": ap.kind.label(), "method": ap.method,
-            "approx_re": ap.approx.re, "approx_im": ap.approx.im.abs(),
-            "exact_re": ap.exact.re, "exact_im": ap.exact.im.abs(),
-            "omega_n_diff_percent": ap.omega_n_diff_percent, "zeta_diff_percent": ap.zeta_diff_percent,
-        })).collect::<Vec<_>>(),
-    });
-    if let Some(full) = &a.full_modes {
-        j["full_modes"] = Value::from(full.iter().map(mode_json).collect::<Vec<_>>());
-    }
-    if let Some(spec) = r.spec {
-        j["flying_qualities"] = json!({
-            "standard": "MIL-F-8785C",
-            "class": spec.class,
-            "category": spec.category.to_string(),
-            "n_alpha_g_per_rad": r.n_alpha_per_rad,
-            "worst_level": r.checks.iter().map(|c| c.level).max(),
-            "checks": r.checks.iter().map(|c| json!({
-                "mode": c.mode, "parameter": c.parameter, "unit": c.unit, "value": c.value,
-                "level": c.level, "level1": c.level1, "paragraph": c.paragraph,
-            })).collect::<Vec<_>>(),
-        });
-    }
-    j
+/// The typed JSON report of `r`.
+fn report_json(r: &Report) -> ModesReport {
+    modes_report(
+        &r.vehicle,
+        r.condition.clone(),
+        &r.analysis,
+        axes_name(r.analysis.full.axes),
+        &r.approximations,
+        r.spec,
+        &r.checks,
+        r.n_alpha_per_rad,
+    )
 }
 
 fn render_csv(r: &Report) -> String {
@@ -604,12 +560,12 @@ fn write_file(path: &Path, text: &str) -> Result<(), CliError> {
 /// `--matrices FILE.json`: JSON with the full, longitudinal and lateral models; CSVs
 /// FILE_A.csv and FILE_B.csv of the full model (and _long_/_lat_ variants).
 fn write_matrices(path: &Path, a: &ModalAnalysis) -> Result<(), CliError> {
-    let j = json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "full": export::to_json(&a.full, "full"),
-        "longitudinal": export::to_json(&a.longitudinal, "longitudinal"),
-        "lateral": export::to_json(&a.lateral, "lateral"),
-    });
+    let j = MatricesFile {
+        version: env!("CARGO_PKG_VERSION").into(),
+        full: export::to_json(&a.full, "full"),
+        longitudinal: export::to_json(&a.longitudinal, "longitudinal"),
+        lateral: export::to_json(&a.lateral, "lateral"),
+    };
     write_file(
         path,
         &serde_json::to_string_pretty(&j).map_err(|e| CliError::numerical(e.to_string()))?,
@@ -977,15 +933,15 @@ fn run_sweep(
         s.push('\n');
     }
     write_file(&out, &s)?;
-    let summary = json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "vehicle": ac.name,
-        "sweep": "cg_x_m",
-        "points": cgs.len(),
-        "trimmed": ok.len(),
-        "output": out.display().to_string(),
-        "tracks": ln.iter().chain(&lt).collect::<Vec<_>>(),
-    });
+    let summary = CgSweepSummary {
+        version: env!("CARGO_PKG_VERSION").into(),
+        vehicle: ac.name.clone(),
+        sweep: "cg_x_m".into(),
+        points: cgs.len(),
+        trimmed: ok.len(),
+        output: out.display().to_string(),
+        tracks: ln.iter().chain(&lt).cloned().collect(),
+    };
     match args.output.format {
         Format::Json => println!(
             "{}",

@@ -1,14 +1,13 @@
 //! Shared setup and output of `range`, `climb` and `turn`: the vehicle, the condition flags
-//! resolved against `[condition]`, the drag model, and the summary writers.
+//! resolved against `[condition]`, the drag model, the echo of the inputs in each report.
 
-use super::common::{ConditionArgs, Format, OutputArgs};
+use super::common::ConditionArgs;
 use super::CliError;
 use crate::analysis::performance::drag::{parse_polar_override, TrimmedSurfaces};
 use crate::analysis::performance::{DragModel, Isa, ParabolicPolar, PerfError, PerformanceModel};
 use crate::model::{AeroModel, Aircraft, AirspeedSpec, EngineKind};
 use crate::physics::atmosphere::RHO0_KG_M3;
 use crate::units::{parse_expect, Dim};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Drag-model flags of the performance commands.
@@ -75,25 +74,6 @@ impl Setup {
             mass_kg: self.mass_kg,
             temperature_offset_k: self.isa.temperature_offset_k,
         }
-    }
-
-    /// The inputs every JSON summary echoes.
-    pub fn echo(&self, s: &mut Summary) {
-        s.text("vehicle", "vehicle", &self.aircraft.name);
-        s.text(
-            "vehicle_file",
-            "vehicle file",
-            &self.vehicle.display().to_string(),
-        );
-        s.text("drag_model", "drag model", &self.drag.describe());
-        s.text("engine", "engine", self.engine_name());
-        s.num("mass_kg", "mass", "kg", self.mass_kg);
-        s.num(
-            "temperature_offset_k",
-            "ISA temperature offset",
-            "K",
-            self.isa.temperature_offset_k,
-        );
     }
 }
 
@@ -255,191 +235,6 @@ fn wing_mac_le_x(ac: &Aircraft) -> Option<f64> {
     // Spanwise station of the MAC: y = (b/6)(1 + 2λ)/(1 + λ) per half span (Raymer fig. 7.3).
     let y_mac = half / 3.0 * (1.0 + 2.0 * lambda) / (1.0 + lambda);
     Some(w.root_le_geom_m.x + y_mac * w.sweep_rad.tan())
-}
-
-/// One value of a summary.
-#[derive(Clone, Debug)]
-enum Value {
-    Num(Option<f64>),
-    Text(String),
-    Bool(bool),
-    List(Vec<String>),
-}
-
-/// A flat, ordered result summary: rendered as a table, one CSV row, or one JSON object.
-#[derive(Clone, Debug, Default)]
-pub struct Summary {
-    entries: Vec<(String, String, String, Value)>,
-}
-
-impl Summary {
-    /// A number with its key (`range_m`), label and unit; NaN/∞ become null / "—".
-    pub fn num(&mut self, key: &str, label: &str, unit: &str, v: f64) {
-        self.opt(key, label, unit, Some(v));
-    }
-    pub fn opt(&mut self, key: &str, label: &str, unit: &str, v: Option<f64>) {
-        let v = v.filter(|x| x.is_finite());
-        self.entries
-            .push((key.into(), label.into(), unit.into(), Value::Num(v)));
-    }
-    pub fn text(&mut self, key: &str, label: &str, v: &str) {
-        self.entries.push((
-            key.into(),
-            label.into(),
-            String::new(),
-            Value::Text(v.into()),
-        ));
-    }
-    pub fn flag(&mut self, key: &str, label: &str, v: bool) {
-        self.entries
-            .push((key.into(), label.into(), String::new(), Value::Bool(v)));
-    }
-    pub fn list(&mut self, key: &str, label: &str, v: Vec<String>) {
-        self.entries
-            .push((key.into(), label.into(), String::new(), Value::List(v)));
-    }
-
-    /// JSON object with `version` first.
-    pub fn to_json(&self) -> serde_json::Value {
-        let mut m = serde_json::Map::new();
-        m.insert("version".into(), env!("CARGO_PKG_VERSION").into());
-        for (k, _, _, v) in &self.entries {
-            let j = match v {
-                Value::Num(Some(x)) => serde_json::json!(x),
-                Value::Num(None) => serde_json::Value::Null,
-                Value::Text(t) => t.clone().into(),
-                Value::Bool(b) => (*b).into(),
-                Value::List(l) => l.clone().into(),
-            };
-            m.insert(k.clone(), j);
-        }
-        serde_json::Value::Object(m)
-    }
-
-    fn table(&self, title: &str) -> String {
-        let mut t =
-            crate::report::table::Table::new(["quantity", "value", "unit"]).with_title(title);
-        let mut lists = String::new();
-        for (_, label, unit, v) in &self.entries {
-            match v {
-                Value::List(items) => {
-                    lists.push_str(&format!("\n{}:\n", capitalise(label)));
-                    for it in items {
-                        lists.push_str(&format!("  - {it}\n"));
-                    }
-                }
-                _ => t.push([label.clone(), cell_human(v), unit.clone()]),
-            }
-        }
-        t.render() + &lists
-    }
-
-    fn csv(&self) -> String {
-        let items: Vec<_> = self
-            .entries
-            .iter()
-            .filter(|(_, _, _, v)| !matches!(v, Value::List(_)))
-            .collect();
-        let head: Vec<String> = items.iter().map(|(k, ..)| k.clone()).collect();
-        let row: Vec<String> = items.iter().map(|(_, _, _, v)| cell_csv(v)).collect();
-        let mut w = csv::Writer::from_writer(Vec::new());
-        let _ = w.write_record(&head);
-        let _ = w.write_record(&row);
-        String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()
-    }
-
-    /// Print on stdout in the chosen format; `extra` (a sweep table for people) follows the
-    /// summary in table format only.
-    pub fn print(
-        &self,
-        format: Format,
-        title: &str,
-        extra: Option<String>,
-    ) -> Result<(), CliError> {
-        let text = match format {
-            Format::Table => {
-                let mut s = self.table(title);
-                if let Some(e) = extra {
-                    s.push('\n');
-                    s.push_str(&e);
-                }
-                s
-            }
-            Format::Csv => self.csv(),
-            Format::Json => {
-                let mut s = serde_json::to_string_pretty(&self.to_json())
-                    .map_err(|e| CliError::numerical(format!("JSON: {e}")))?;
-                s.push('\n');
-                s
-            }
-        };
-        std::io::stdout()
-            .write_all(text.as_bytes())
-            .map_err(|e| CliError::io("writing stdout", e))
-    }
-}
-
-fn capitalise(s: &str) -> String {
-    let mut c = s.chars();
-    match c.next() {
-        Some(f) => f.to_uppercase().collect::<String>() + c.as_str(),
-        None => String::new(),
-    }
-}
-
-fn cell_human(v: &Value) -> String {
-    match v {
-        Value::Num(Some(x)) => crate::report::table::num(*x, 6),
-        Value::Num(None) => "—".into(),
-        Value::Text(t) => t.clone(),
-        Value::Bool(b) => if *b { "yes" } else { "no" }.into(),
-        Value::List(l) => l.join("; "),
-    }
-}
-
-fn cell_csv(v: &Value) -> String {
-    match v {
-        Value::Num(Some(x)) => format!("{x}"),
-        Value::Num(None) => String::new(),
-        Value::Text(t) => t.clone(),
-        Value::Bool(b) => b.to_string(),
-        Value::List(l) => l.join("; "),
-    }
-}
-
-/// Full-precision CSV cell: shortest round-trip form (17 significant digits at most),
-/// empty for a value that does not exist (NaN).
-pub fn csv_num(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v}")
-    } else {
-        String::new()
-    }
-}
-
-/// Write a CSV sweep to `-o FILE`.
-pub fn write_csv(out: &OutputArgs, header: &[&str], rows: &[Vec<String>]) -> Result<(), CliError> {
-    match &out.output {
-        Some(path) => write_csv_file(path, header, rows),
-        None => Ok(()),
-    }
-}
-
-/// Write a CSV table (one header row of `quantity_unit` names) to `path`.
-pub fn write_csv_file(path: &Path, header: &[&str], rows: &[Vec<String>]) -> Result<(), CliError> {
-    let file = crate::report::output::AtomicFile::create(path)
-        .map_err(|e| CliError::io(&format!("cannot write {}", path.display()), e))?;
-    let mut w = csv::Writer::from_writer(file);
-    let io = |e: csv::Error| CliError::input_msg(format!("writing {}: {e}", path.display()));
-    w.write_record(header).map_err(io)?;
-    for r in rows {
-        w.write_record(r).map_err(io)?;
-    }
-    let file = w
-        .into_inner()
-        .map_err(|e| CliError::io(&format!("writing {}", path.display()), e.into_error()))?;
-    file.commit()
-        .map_err(|e| CliError::io(&format!("writing {}", path.display()), e))
 }
 
 /// Print the warnings on stderr.

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 /// Print the JSON Schema of a command's `--format json` output.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The command (atmosphere, turn, climb, range, trim, verify; trim_moments for `trim
+    /// The command (atmosphere, turn, climb, range, trim, modes, verify; trim_moments for `trim
     /// --moments-only`), or `all` with -o DIR.
     pub command: String,
     /// Write to FILE (for `all`: the directory that receives COMMAND.json for each).

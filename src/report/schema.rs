@@ -20,7 +20,7 @@ struct Envelope<R> {
 
 /// The commands whose output has a published schema.
 /// `trim_moments` is the output of `trim --moments-only`.
-pub const COMMANDS: [&str; 7] = [
+pub const COMMANDS: [&str; 8] = [
     "atmosphere",
     "turn",
     "climb",
@@ -28,6 +28,7 @@ pub const COMMANDS: [&str; 7] = [
     "trim",
     "trim_moments",
     "verify",
+    "modes",
 ];
 
 fn pretty<R: JsonSchema>(command: &str) -> String {
@@ -53,6 +54,7 @@ pub fn schema_json(command: &str) -> Option<String> {
         "trim" => pretty::<crate::analysis::trim_report::TrimReport>(command),
         "trim_moments" => pretty::<crate::analysis::trim_report::MomentsReport>("trim"),
         "verify" => pretty::<crate::verify::report::VerifyReport>(command),
+        "modes" => pretty::<crate::analysis::modes::report::ModesReport>(command),
         _ => return None,
     })
 }

@@ -14,6 +14,7 @@ pub mod flying_qualities;
 pub mod linearise;
 pub mod naming;
 pub mod plant;
+pub mod report;
 pub mod response;
 pub mod sweep;
 
