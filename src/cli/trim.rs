@@ -287,30 +287,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             res.max_residual
         )));
     }
-    if let Some([lo, hi]) = ac.limits.load_factor {
-        if res.load_factor > hi || res.load_factor < lo {
-            eprintln!(
-                "warning: load factor {:.3} is outside the structural limits [{lo}, {hi}]",
-                res.load_factor
-            );
-        }
-    }
-    if let Some(vne) = ac.limits.max_airspeed_m_s {
-        if res.condition.airspeed_m_s > vne {
-            eprintln!(
-                "warning: airspeed {:.2} m/s is above V_NE {vne} m/s",
-                res.condition.airspeed_m_s
-            );
-        }
-    }
-    for w in &res.table_warnings {
-        eprintln!("warning: {w}");
-    }
-    if res.clamped && res.table_warnings.is_empty() {
-        eprintln!(
-            "warning: a strip's Reynolds number is outside its polars' range: the edge polar was used"
-        );
-    }
+    warn_limits(&ac, &res);
     if st.static_margin < 0.0 {
         return Err(CliError::infeasible(format!(
             "trim infeasible: the CG (x = {:.4} m) is aft of the neutral point (x = {:.4} m): \
@@ -335,6 +312,34 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         emit(&trim_report(&ac, &res, &st), fmt, view)?;
     }
     Ok(Outcome::Success)
+}
+
+/// Warnings about a trim that solved but sits outside the vehicle's limits or tables.
+fn warn_limits(ac: &Aircraft, res: &TrimResult) {
+    if let Some([lo, hi]) = ac.limits.load_factor {
+        if res.load_factor > hi || res.load_factor < lo {
+            eprintln!(
+                "warning: load factor {:.3} is outside the structural limits [{lo}, {hi}]",
+                res.load_factor
+            );
+        }
+    }
+    if let Some(vne) = ac.limits.max_airspeed_m_s {
+        if res.condition.airspeed_m_s > vne {
+            eprintln!(
+                "warning: airspeed {:.2} m/s is above V_NE {vne} m/s",
+                res.condition.airspeed_m_s
+            );
+        }
+    }
+    for w in &res.table_warnings {
+        eprintln!("warning: {w}");
+    }
+    if res.clamped && res.table_warnings.is_empty() {
+        eprintln!(
+            "warning: a strip's Reynolds number is outside its polars' range: the edge polar was used"
+        );
+    }
 }
 
 fn write_stdout(s: &str) -> Result<(), CliError> {
