@@ -439,69 +439,79 @@ fn render_table(r: &Report) -> String {
     }
     if !r.approximations.is_empty() {
         s.push('\n');
-        let mut t = Table::new([
-            "mode",
-            "approximation",
-            "approx_1/s",
-            "exact_1/s",
-            "d_omega_n_%",
-            "d_zeta_%",
-        ])
-        .with_title("Textbook approximations");
-        for ap in &r.approximations {
-            let fmt = |l: crate::analysis::modes::eigen::Cplx| {
-                if l.im == 0.0 {
-                    num(l.re, 5)
-                } else {
-                    format!("{} ± {}i", num(l.re, 4), num(l.im.abs(), 4))
-                }
-            };
-            t.push([
-                ap.kind.label().to_string(),
-                ap.method.to_string(),
-                fmt(ap.approx),
-                fmt(ap.exact),
-                format!("{:+.2}", ap.omega_n_diff_percent),
-                ap.zeta_diff_percent
-                    .map(|z| format!("{z:+.2}"))
-                    .unwrap_or_else(|| "—".into()),
-            ]);
-        }
-        s.push_str(&t.render());
+        s.push_str(&approximations_table(&r.approximations).render());
     }
     if let Some(spec) = r.spec {
         s.push('\n');
-        let mut t = Table::new([
-            "mode",
-            "parameter",
-            "value",
-            "level",
-            "level 1 needs",
-            "MIL-F-8785C",
-        ])
-        .with_title(format!(
-            "Flying qualities, MIL-F-8785C, class {}, category {} (n/alpha = {} g/rad)",
-            ["I", "II", "III", "IV"][(spec.class as usize).clamp(1, 4) - 1],
-            spec.category,
-            num(r.n_alpha_per_rad, 4)
-        ));
-        for c in &r.checks {
-            t.push([
-                c.mode.to_string(),
-                format!("{} [{}]", c.parameter, c.unit),
-                num(c.value, 4),
-                if c.level <= 3 {
-                    c.level.to_string()
-                } else {
-                    "worse than 3".into()
-                },
-                c.level1.clone(),
-                c.paragraph.to_string(),
-            ]);
-        }
-        s.push_str(&t.render());
+        s.push_str(&flying_qualities_table(r, spec).render());
     }
     s
+}
+
+/// The textbook approximations against the exact roots.
+fn approximations_table(approximations: &[Approximation]) -> Table {
+    let mut t = Table::new([
+        "mode",
+        "approximation",
+        "approx_1/s",
+        "exact_1/s",
+        "d_omega_n_%",
+        "d_zeta_%",
+    ])
+    .with_title("Textbook approximations");
+    for ap in approximations {
+        let fmt = |l: crate::analysis::modes::eigen::Cplx| {
+            if l.im == 0.0 {
+                num(l.re, 5)
+            } else {
+                format!("{} ± {}i", num(l.re, 4), num(l.im.abs(), 4))
+            }
+        };
+        t.push([
+            ap.kind.label().to_string(),
+            ap.method.to_string(),
+            fmt(ap.approx),
+            fmt(ap.exact),
+            format!("{:+.2}", ap.omega_n_diff_percent),
+            ap.zeta_diff_percent
+                .map(|z| format!("{z:+.2}"))
+                .unwrap_or_else(|| "—".into()),
+        ]);
+    }
+    t
+}
+
+/// The MIL-F-8785C checks.
+fn flying_qualities_table(r: &Report, spec: Spec) -> Table {
+    let mut t = Table::new([
+        "mode",
+        "parameter",
+        "value",
+        "level",
+        "level 1 needs",
+        "MIL-F-8785C",
+    ])
+    .with_title(format!(
+        "Flying qualities, MIL-F-8785C, class {}, category {} (n/alpha = {} g/rad)",
+        ["I", "II", "III", "IV"][(spec.class as usize).clamp(1, 4) - 1],
+        spec.category,
+        num(r.n_alpha_per_rad, 4)
+    ));
+    for c in &r.checks {
+        t.push([
+            c.mode.to_string(),
+            format!("{} [{}]", c.parameter, c.unit),
+            num(c.value, 4),
+            if c.level <= 3 {
+                c.level.to_string()
+            } else {
+                "worse than 3".into()
+            },
+            c.level1.clone(),
+            c.paragraph.to_string(),
+        ]);
+    }
+    t
 }
 
 /// The typed JSON report of `r`.

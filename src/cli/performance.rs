@@ -169,6 +169,28 @@ pub fn setup(vehicle: &Path, cond: &ConditionArgs, polar: &PolarArgs) -> Result<
             )));
         }
     }
+    let drag = drag_model(&aircraft, polar, &mut warnings)?;
+    Ok(Setup {
+        vehicle: vehicle.to_path_buf(),
+        aircraft,
+        drag,
+        isa,
+        mass_kg,
+        altitude_m,
+        airspeed_m_s,
+        airspeed_from_flag,
+        max_mach: polar.max_mach,
+        warnings,
+    })
+}
+
+/// The drag model: the `--polar` override, the file's derivatives (a parabolic polar), or
+/// the trimmed surfaces / tables model.
+fn drag_model(
+    aircraft: &Aircraft,
+    polar: &PolarArgs,
+    warnings: &mut Vec<String>,
+) -> Result<Box<dyn DragModel>, CliError> {
     let area = aircraft.reference.area_m2;
     let drag: Box<dyn DragModel> = match (&polar.polar, &aircraft.aero) {
         (Some(text), aero) => {
@@ -203,18 +225,7 @@ pub fn setup(vehicle: &Path, cond: &ConditionArgs, polar: &PolarArgs) -> Result<
             Box::new(TrimmedSurfaces::new(aircraft.clone(), polar.cl_max).map_err(perf_error)?)
         }
     };
-    Ok(Setup {
-        vehicle: vehicle.to_path_buf(),
-        aircraft,
-        drag,
-        isa,
-        mass_kg,
-        altitude_m,
-        airspeed_m_s,
-        airspeed_from_flag,
-        max_mach: polar.max_mach,
-        warnings,
-    })
+    Ok(drag)
 }
 
 /// x of the wing's mean-aerodynamic-chord leading edge (geometry frame), trapezoidal wing.

@@ -652,10 +652,12 @@ mod tests {
         assert_eq!(Kind::from_key("cl"), None);
     }
 
-    /// At sea level in the standard day EAS = CAS = TAS; at 10 000 ft, 200 KTAS is about
-    /// 172.6 KEAS and 173.4 KCAS (σ = 0.73848 at 3048 m, US1976 table; CAS above EAS by the
-    /// compressibility correction, ≈ 0.8 kt at M 0.31 — Anderson §3.12, example 3.13's
-    /// method). Tolerance 0.1 kt: the figures are quoted to that.
+    /// At sea level in the standard day CAS = TAS (same p and a in both directions of the
+    /// impact-pressure formula) and EAS = TAS·√σ0 with σ0 = ρ(0)/1.225 equal to 1 within the
+    /// 1e-6 of US1976's five-digit 1.2250 kg/m³ (hence 1e-4 m/s). At 10 000 ft, 200 KTAS is
+    /// 200·√0.73848 = 171.9 KEAS (σ = 0.73848 at 3048 m, US1976 table) and about 172.6 KCAS:
+    /// CAS above EAS by the compressibility correction, ≈ 0.7 kt at M 0.31 (Anderson §3.12).
+    /// Tolerance 0.1 kt on KEAS: σ is quoted to five digits.
     #[test]
     fn keas_and_kcas() {
         let sl = AirData {
@@ -663,7 +665,10 @@ mod tests {
             temperature_offset_k: 0.0,
         };
         let (e, c) = sl.eas_cas_m_s(60.0).unwrap();
-        assert!((e - 60.0).abs() < 1e-9 && (c - 60.0).abs() < 1e-9);
+        assert!(
+            (e - 60.0).abs() < 1e-4 && (c - 60.0).abs() < 1e-9,
+            "{e} {c}"
+        );
         let hi = AirData {
             altitude_m: 3048.0,
             temperature_offset_k: 0.0,
