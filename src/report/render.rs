@@ -6,7 +6,7 @@
 //! * JSON is [`super::output::to_json`] of the report (envelope: `schema_version`, `command`).
 //! * The summary table walks the report's serialised scalar fields in order; [`Render::fields`]
 //!   gives each one a label and a [`Kind`], which decides the display unit (`--units
-//!   si|imperial|pilot`) and the precision ([`format`]). Lists of strings become bullet lists.
+//!   si|imperial|pilot`) and the precision ([`format()`]). Lists of strings become bullet lists.
 //!   Arrays of rows (sweeps) are rendered by [`Render::extra_tables`] with [`Column`]s.
 //! * CSV rows are row structs serialised by `csv::Writer::serialize` into an
 //!   [`super::output::AtomicFile`] ([`write_csv_rows`]); the one-row summary CSV
