@@ -1724,7 +1724,7 @@ pub fn fly(
         burnout_margin,
         &margins,
     );
-    let max_aoa = max_alpha(&shared, &aoas, t_top);
+    let max_aoa = max_alpha(&shared, &aoas, t_top, rail_exit.map(|r| r.airspeed_m_s));
     Ok(Flight {
         params: *p,
         mode,
@@ -1892,12 +1892,25 @@ fn stability_track(
     })
 }
 
-/// The largest angle of attack among the candidates of the ascent.
-fn max_alpha(shared: &Shared<'_>, candidates: &[(f64, State)], t_top: f64) -> Option<AoaPoint> {
+/// The largest angle of attack among the candidates of the ascent, counted only while the
+/// airspeed is at least the rail-exit speed: below it (the coast into apogee) the fins no
+/// longer hold the nose into the wind and α runs to 90° as V → 0, which says nothing about
+/// the design (the same speed is the one the stability criteria are stated at). With no rail
+/// exit (still on the rail) nothing is reported.
+fn max_alpha(
+    shared: &Shared<'_>,
+    candidates: &[(f64, State)],
+    t_top: f64,
+    rail_exit_speed_m_s: Option<f64>,
+) -> Option<AoaPoint> {
+    let v_min = rail_exit_speed_m_s?;
     let mut best: Option<AoaPoint> = None;
     for (t, y) in candidates.iter().filter(|(t, _)| *t <= t_top) {
         let d = shared.first_stage(*t, Phase::RigidBody);
         let e = d.eval(*t, y);
+        if e.airspeed < v_min {
+            continue;
+        }
         if let Some(a) = d.alpha_rad(y, &e) {
             if best.is_none_or(|b| a > b.alpha_rad) {
                 best = Some(AoaPoint {
