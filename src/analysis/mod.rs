@@ -1,6 +1,7 @@
 //! Analyses built on the physics: trim, linearisation and modes, performance, rocket
 //! trajectories.
 
+pub mod derivatives;
 pub mod modes;
 pub mod orient;
 pub mod performance;

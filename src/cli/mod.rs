@@ -8,6 +8,7 @@ pub mod check;
 pub mod climb;
 pub mod common;
 pub mod completions;
+pub mod derivatives;
 pub mod man;
 pub mod modes;
 pub mod orient;
@@ -41,6 +42,8 @@ pub enum Command {
     Orient(Box<orient::Args>),
     /// Steady flight: level, climbing, turning, pulling up.
     Trim(trim::Args),
+    /// Stability and control derivatives of the aerodynamic model at a point.
+    Derivatives(derivatives::Args),
     /// Linearise at trim; eigen-analysis; named dynamic modes.
     Modes(Box<modes::Args>),
     /// Breguet range and endurance.
@@ -148,6 +151,7 @@ pub fn run(command: Command) -> Result<Outcome, CliError> {
         Command::Atmosphere(a) => atmosphere::run(a),
         Command::Orient(a) => orient::run(*a),
         Command::Trim(a) => trim::run(a),
+        Command::Derivatives(a) => derivatives::run(a),
         Command::Modes(a) => modes::run(*a),
         Command::Range(a) => range::run(a),
         Command::Climb(a) => climb::run(a),

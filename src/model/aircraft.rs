@@ -73,6 +73,18 @@ pub enum AeroModel {
 pub struct SurfacesModel {
     pub surfaces: Vec<Surface>,
     pub bodies: Vec<Body>,
+    /// How the surfaces' loads are computed (`[aero] solver`).
+    pub solver: SurfaceSolver,
+}
+
+/// The aerodynamics of a `surfaces` model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SurfaceSolver {
+    /// Vortex lattice with strip-wise polar coupling (the default).
+    #[default]
+    Vlm,
+    /// Independent strips with a lifting-line finite-span factor.
+    Strip,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -104,8 +116,10 @@ pub struct Surface {
     pub symmetric: bool,
     /// Stands in the x–z plane (fins).
     pub vertical: bool,
-    /// Spanwise strips per half; `None` lets the model choose.
+    /// Spanwise strips (lattice: spanwise panels) per half; `None` lets the model choose.
     pub strips: Option<usize>,
+    /// Chordwise lattice panels; `None` lets the model choose.
+    pub chordwise: Option<usize>,
     /// Span efficiency where the polar is 2-D.
     pub oswald: Option<f64>,
     /// Tail surfaces: dε/dα override.

@@ -178,6 +178,7 @@ mod tests {
             symmetric: true,
             vertical: false,
             strips: None,
+            chordwise: None,
             oswald: None,
             downwash_gradient: None,
             controls: Vec::new(),

@@ -35,9 +35,26 @@ pub(crate) fn aircraft(root: &Table, name: String, description: Option<String>) 
     let mass = mass_properties(&mass_t, true)?;
     let condition = condition(&root.req_table("condition")?)?;
     let aero_t = root.req_table("aero")?;
-    aero_t.check_keys(&["model"])?;
+    aero_t.check_keys(&["model", "solver"])?;
     let model_v = aero_t.req("model", "\"surfaces\"")?;
     let model = model_v.choice(&["surfaces", "derivatives", "tables"])?;
+    let solver = match aero_t.get("solver") {
+        None => SurfaceSolver::Vlm,
+        Some(v) => {
+            if model != "surfaces" {
+                return Err(v
+                    .error(
+                        ErrorKind::UnknownKey,
+                        format!("`solver` is a key of model = \"surfaces\", not of model = \"{model}\""),
+                    )
+                    .with_help("remove `solver`"));
+            }
+            match v.choice(&["vlm", "strip"])?.as_str() {
+                "strip" => SurfaceSolver::Strip,
+                _ => SurfaceSolver::Vlm,
+            }
+        }
+    };
     if model != "tables" {
         if let Some(v) = root.get("tables") {
             return Err(v
@@ -73,7 +90,7 @@ pub(crate) fn aircraft(root: &Table, name: String, description: Option<String>) 
                 )
                 .with_help("set `model = \"derivatives\"` in [aero], or remove [derivatives]"));
         }
-        AeroModel::Surfaces(surfaces_model(root, &reference)?)
+        AeroModel::Surfaces(surfaces_model(root, &reference, solver)?)
     } else {
         for k in ["surface", "body"] {
             if let Some(v) = root.get(k) {
@@ -413,13 +430,14 @@ const SURFACE_KEYS: &[&str] = &[
     "symmetric",
     "vertical",
     "strips",
+    "chordwise",
     "oswald",
     "downwash_gradient",
     "control",
     "section",
 ];
 
-fn surfaces_model(root: &Table, reference: &Reference) -> Res<SurfacesModel> {
+fn surfaces_model(root: &Table, reference: &Reference, solver: SurfaceSolver) -> Res<SurfacesModel> {
     let tables = root.tables("surface")?;
     if tables.is_empty() {
         return Err(root
@@ -504,7 +522,11 @@ fn surfaces_model(root: &Table, reference: &Reference) -> Res<SurfacesModel> {
             cn_beta: t.opt_quantity("Cn_beta", Dim::PER_ANGLE)?.unwrap_or(0.0),
         });
     }
-    Ok(SurfacesModel { surfaces, bodies })
+    Ok(SurfacesModel {
+        surfaces,
+        bodies,
+        solver,
+    })
 }
 
 fn surface(t: &Table) -> Res<Surface> {
@@ -637,6 +659,21 @@ fn surface(t: &Table) -> Res<Surface> {
             Some(n as usize)
         }
     };
+    let chordwise = match t.get("chordwise") {
+        None => None,
+        Some(v) => {
+            let n = v.integer()?;
+            if !(1..=50).contains(&n) {
+                return Err(v
+                    .error(
+                        ErrorKind::Implausible,
+                        format!("{n} chordwise panels: give 1 … 50"),
+                    )
+                    .with_help("e.g. `chordwise = 6`"));
+            }
+            Some(n as usize)
+        }
+    };
     let oswald = match t.get("oswald") {
         None => None,
         Some(v) => {
@@ -691,6 +728,7 @@ fn surface(t: &Table) -> Res<Surface> {
         symmetric,
         vertical,
         strips,
+        chordwise,
         oswald,
         downwash_gradient,
         controls,

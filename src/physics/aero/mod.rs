@@ -20,6 +20,7 @@
 pub mod derivatives;
 pub mod surfaces;
 pub mod tables;
+pub mod vlm;
 
 pub use surfaces::{Half, PartContribution, PartKind};
 

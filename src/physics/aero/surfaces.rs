@@ -33,7 +33,7 @@
 
 use super::{AeroError, AeroForces, AirState, Controls};
 use crate::model::polar::{OutOfRange, PolarSet};
-use crate::model::{Aircraft, ControlKind, SurfaceRole, SurfacesModel};
+use crate::model::{Aircraft, ControlKind, SurfaceRole, SurfaceSolver, SurfacesModel};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
@@ -185,6 +185,9 @@ pub struct SurfaceModel {
     /// Total wing area (for C_Lw in the downwash), m², and the wing lift slope a_w.
     wing_area_m2: f64,
     wing_lift_slope_per_rad: f64,
+    /// `solver = "vlm"`: the factorised vortex lattice that replaces the strips' loads (the
+    /// strip geometry above still gives the summaries and the hand-formula estimates).
+    lattice: Option<Box<super::vlm::Lattice>>,
 }
 
 /// Piecewise-linear description of a half span: stations along the span (arc length η).
@@ -243,7 +246,14 @@ impl SurfaceModel {
                 sd.lag_arm_m = (sd.summary.ac_x_m - ac_w).max(0.0);
             }
         }
+        let lattice = match s.solver {
+            SurfaceSolver::Vlm => Some(Box::new(
+                super::vlm::Lattice::new(ac, s).map_err(AeroError::Model)?,
+            )),
+            SurfaceSolver::Strip => None,
+        };
         Ok(SurfaceModel {
+            lattice,
             surfaces,
             bodies: s.bodies.clone(),
             body_point_geom_m: ac.mass.cg_geom_m,
@@ -293,7 +303,15 @@ impl SurfaceModel {
             .reduce(f64::min)
     }
 
+    /// The vortex lattice (`solver = "vlm"`), if this model uses one.
+    pub fn lattice(&self) -> Option<&super::vlm::Lattice> {
+        self.lattice.as_deref()
+    }
+
     pub fn set_cg(&mut self, cg_geom_m: &Vector3<f64>) {
+        if let Some(l) = &mut self.lattice {
+            l.set_cg(cg_geom_m);
+        }
         let d = self.body_point_geom_m - cg_geom_m;
         self.body_point_r_m = Vector3::new(-d.x, d.y, -d.z);
         for sd in &mut self.surfaces {
@@ -311,7 +329,7 @@ impl SurfaceModel {
         c: &Controls,
         policy: OutOfRange,
     ) -> Result<AeroForces, AeroError> {
-        self.evaluate(air, c, policy, &mut no_part)
+        self.evaluate(air, c, policy, false, &mut no_part)
     }
 
     /// As [`SurfaceModel::forces`], and report each part's contribution to `on_part` from
@@ -325,7 +343,7 @@ impl SurfaceModel {
         policy: OutOfRange,
         on_part: &mut dyn FnMut(&PartContribution),
     ) -> Result<AeroForces, AeroError> {
-        self.evaluate(air, c, policy, on_part)
+        self.evaluate(air, c, policy, true, on_part)
     }
 
     fn evaluate<F: FnMut(&PartContribution) + ?Sized>(
@@ -333,8 +351,12 @@ impl SurfaceModel {
         air: &AirState,
         c: &Controls,
         policy: OutOfRange,
+        parts: bool,
         on_part: &mut F,
     ) -> Result<AeroForces, AeroError> {
+        if let Some(l) = &self.lattice {
+            return self.evaluate_lattice(l, air, c, policy, parts, on_part);
+        }
         let v_b = air.velocity_body_m_s();
         let omega = air.omega_body_rad_s();
         let v = air.airspeed_m_s;
@@ -447,6 +469,81 @@ impl SurfaceModel {
             }
         }
 
+        self.add_bodies(air, &mut force, &mut moment, on_part);
+        Ok(AeroForces {
+            force_body_n: force,
+            moment_body_n_m: moment,
+            clamped,
+            alpha_clamped,
+            stalled,
+        })
+    }
+
+    /// The lattice's loads (fast quadratic form, or panel by panel when parts are wanted —
+    /// `want_parts`), then the bodies.
+    fn evaluate_lattice<F: FnMut(&PartContribution) + ?Sized>(
+        &self,
+        l: &super::vlm::Lattice,
+        air: &AirState,
+        c: &Controls,
+        policy: OutOfRange,
+        parts: bool,
+        on_part: &mut F,
+    ) -> Result<AeroForces, AeroError> {
+        let model_err = |m: String| AeroError::Model(m);
+        let lf = if parts {
+            let mesh = l.mesh();
+            l.forces_by_part(air, c, policy, &mut |p, f, m| {
+                let part = &mesh.parts[p];
+                let sd = &self.surfaces[part.surface];
+                let (mut arm, mut area) = (Vector3::zeros(), 0.0);
+                for st in &mesh.strips[part.strips.clone()] {
+                    arm += st.area_m2 * st.qc;
+                    area += st.area_m2;
+                }
+                let arm_g = if area > 0.0 { arm / area } else { arm } - l.delta_m();
+                on_part(&PartContribution {
+                    name: &sd.summary.name,
+                    kind: PartKind::Surface(sd.summary.role),
+                    half: match (sd.symmetric, part.side > 0.0) {
+                        (false, _) => Half::Whole,
+                        (true, true) => Half::Right,
+                        (true, false) => Half::Left,
+                    },
+                    force_body_n: to_body_dir(f),
+                    moment_body_n_m: to_body_dir(m),
+                    arm_body_m: to_body_dir(arm_g),
+                    area_m2: area,
+                    downwash_rad: None,
+                });
+            })
+        } else {
+            l.forces(air, c, policy)
+        }
+        .map_err(model_err)?;
+        let mut force = to_body_dir(lf.force_geom_n);
+        let mut moment = to_body_dir(lf.moment_geom_n_m);
+        self.add_bodies(air, &mut force, &mut moment, on_part);
+        Ok(AeroForces {
+            force_body_n: force,
+            moment_body_n_m: moment,
+            clamped: lf.clamped,
+            alpha_clamped: lf.alpha_clamped,
+            stalled: lf.stalled,
+        })
+    }
+
+    /// Add the bodies' drag and moments (reporting each as a part).
+    fn add_bodies<F: FnMut(&PartContribution) + ?Sized>(
+        &self,
+        air: &AirState,
+        force: &mut Vector3<f64>,
+        moment: &mut Vector3<f64>,
+        on_part: &mut F,
+    ) {
+        let v_b = air.velocity_body_m_s();
+        let v = air.airspeed_m_s;
+        let qbar = air.dynamic_pressure_pa();
         if !self.bodies.is_empty() {
             let v_hat = v_b / v;
             for b in &self.bodies {
@@ -454,8 +551,8 @@ impl SurfaceModel {
                 let mut m = self.body_point_r_m.cross(&f);
                 m.y += qbar * self.area_m2 * self.chord_m * b.cm_alpha * air.alpha_rad;
                 m.z += qbar * self.area_m2 * self.span_m * b.cn_beta * air.beta_rad;
-                force += f;
-                moment += m;
+                *force += f;
+                *moment += m;
                 on_part(&PartContribution {
                     name: &b.name,
                     kind: PartKind::Body,
@@ -468,14 +565,6 @@ impl SurfaceModel {
                 });
             }
         }
-
-        Ok(AeroForces {
-            force_body_n: force,
-            moment_body_n_m: moment,
-            clamped,
-            alpha_clamped,
-            stalled,
-        })
     }
 }
 
