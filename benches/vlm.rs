@@ -78,10 +78,22 @@ fn evaluate(c: &mut Criterion) {
         flap_rad: 0.0,
     };
     c.bench_function("vlm_evaluate_lab4", |b| {
-        b.iter(|| black_box(model.forces(black_box(&a), &ctl, OutOfRange::Clamp).unwrap()))
+        b.iter(|| {
+            black_box(
+                model
+                    .forces(black_box(&a), &ctl, OutOfRange::Clamp)
+                    .unwrap(),
+            )
+        })
     });
     c.bench_function("strip_evaluate_lab4", |b| {
-        b.iter(|| black_box(strip.forces(black_box(&a), &ctl, OutOfRange::Clamp).unwrap()))
+        b.iter(|| {
+            black_box(
+                strip
+                    .forces(black_box(&a), &ctl, OutOfRange::Clamp)
+                    .unwrap(),
+            )
+        })
     });
 }
 

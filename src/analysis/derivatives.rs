@@ -30,7 +30,16 @@ pub struct Point {
 
 /// Names of the variables (columns), per rad (rates: per unit of the non-dimensional rate).
 pub const VARIABLES: [&str; 10] = [
-    "alpha", "beta", "p_hat", "q_hat", "r_hat", "alphadot_hat", "de", "da", "dr", "df",
+    "alpha",
+    "beta",
+    "p_hat",
+    "q_hat",
+    "r_hat",
+    "alphadot_hat",
+    "de",
+    "da",
+    "dr",
+    "df",
 ];
 
 /// One coefficient's derivatives, in the order of `variables`.
@@ -177,7 +186,11 @@ fn table(
                 "beta" => a.beta_rad += d,
                 "p_hat" | "r_hat" => {
                     let rate = d * 2.0 * v / b;
-                    let (ps, rs) = if var == "p_hat" { (rate, 0.0) } else { (0.0, rate) };
+                    let (ps, rs) = if var == "p_hat" {
+                        (rate, 0.0)
+                    } else {
+                        (0.0, rate)
+                    };
                     if stability {
                         // Stability → body rates.
                         a.p_rad_s += ca * ps - sa * rs;
@@ -200,7 +213,11 @@ fn table(
         let (am, km) = at(-1.0);
         let p = coefficients(model, &ap, &kp, stability)?;
         let m = coefficients(model, &am, &km, stability)?;
-        cols.push((0..6).map(|i| (p[i] - m[i]) / (2.0 * h)).collect::<Vec<_>>());
+        cols.push(
+            (0..6)
+                .map(|i| (p[i] - m[i]) / (2.0 * h))
+                .collect::<Vec<_>>(),
+        );
     }
     Ok(Table {
         axes: if stability { "stability" } else { "body" }.into(),
@@ -303,7 +320,11 @@ fn stall_onset(
 }
 
 /// The full report at a point.
-pub fn derivatives(ac: &Aircraft, model: &AeroModel, p: &Point) -> Result<DerivativesReport, AeroError> {
+pub fn derivatives(
+    ac: &Aircraft,
+    model: &AeroModel,
+    p: &Point,
+) -> Result<DerivativesReport, AeroError> {
     let air = air_state(p)?;
     let c = p.controls;
     let stability = table(model, &air, &c, true)?;
@@ -426,7 +447,13 @@ pub fn export_toml(ac: &Aircraft, source: &std::path::Path, r: &DerivativesRepor
     kv("Cm_q", g("Cm", "q_hat"));
     kv("Cm_de", g("Cm", "de"));
     for c in ["CY", "Cl", "Cn"] {
-        for (v, k) in [("beta", "beta"), ("p_hat", "p"), ("r_hat", "r"), ("da", "da"), ("dr", "dr")] {
+        for (v, k) in [
+            ("beta", "beta"),
+            ("p_hat", "p"),
+            ("r_hat", "r"),
+            ("da", "da"),
+            ("dr", "dr"),
+        ] {
             kv(&format!("{c}_{k}"), g(c, v));
         }
     }

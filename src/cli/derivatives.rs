@@ -140,8 +140,9 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             .map_err(|e| CliError::io(&format!("--export {}", path.display()), e))?;
     }
     let out = match args.format {
-        Format::Json => to_json("derivatives", &rep)
-            .map_err(|e| CliError::numerical(format!("JSON: {e}")))?,
+        Format::Json => {
+            to_json("derivatives", &rep).map_err(|e| CliError::numerical(format!("JSON: {e}")))?
+        }
         _ => render(&rep),
     };
     std::io::stdout()

@@ -80,10 +80,10 @@ pub struct SurfacesModel {
 /// The aerodynamics of a `surfaces` model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum SurfaceSolver {
-    /// Vortex lattice with strip-wise polar coupling (the default).
-    #[default]
+    /// Vortex lattice with strip-wise polar coupling.
     Vlm,
-    /// Independent strips with a lifting-line finite-span factor.
+    /// Independent strips with a lifting-line finite-span factor (the default).
+    #[default]
     Strip,
 }
 

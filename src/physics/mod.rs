@@ -9,5 +9,5 @@ pub mod eom_ecef;
 pub mod propulsion;
 pub mod propulsion_tables;
 pub mod rigid_body;
-pub mod wind;
 pub mod turbulence;
+pub mod wind;

@@ -39,13 +39,15 @@ pub(crate) fn aircraft(root: &Table, name: String, description: Option<String>) 
     let model_v = aero_t.req("model", "\"surfaces\"")?;
     let model = model_v.choice(&["surfaces", "derivatives", "tables"])?;
     let solver = match aero_t.get("solver") {
-        None => SurfaceSolver::Vlm,
+        None => SurfaceSolver::Strip,
         Some(v) => {
             if model != "surfaces" {
                 return Err(v
                     .error(
                         ErrorKind::UnknownKey,
-                        format!("`solver` is a key of model = \"surfaces\", not of model = \"{model}\""),
+                        format!(
+                            "`solver` is a key of model = \"surfaces\", not of model = \"{model}\""
+                        ),
                     )
                     .with_help("remove `solver`"));
             }
@@ -437,7 +439,11 @@ const SURFACE_KEYS: &[&str] = &[
     "section",
 ];
 
-fn surfaces_model(root: &Table, reference: &Reference, solver: SurfaceSolver) -> Res<SurfacesModel> {
+fn surfaces_model(
+    root: &Table,
+    reference: &Reference,
+    solver: SurfaceSolver,
+) -> Res<SurfacesModel> {
     let tables = root.tables("surface")?;
     if tables.is_empty() {
         return Err(root

@@ -57,7 +57,12 @@ fn semi_infinite(r: &Vector3<f64>, lr: f64, core2: f64) -> Vector3<f64> {
 /// plane: two infinite line vortices along x through the bound-leg ends, +1 at B and −1 at
 /// A: v = Σ κ (x̂ × d)/(2π|d|²), d the y–z offset from the line.
 #[inline]
-pub fn trefftz(p: &Vector3<f64>, a_pt: &Vector3<f64>, b_pt: &Vector3<f64>, core2: f64) -> Vector3<f64> {
+pub fn trefftz(
+    p: &Vector3<f64>,
+    a_pt: &Vector3<f64>,
+    b_pt: &Vector3<f64>,
+    core2: f64,
+) -> Vector3<f64> {
     let line = |q: &Vector3<f64>| {
         let (dy, dz) = (p.y - q.y, p.z - q.z);
         let d2 = dy * dy + dz * dz + core2;
@@ -70,9 +75,17 @@ pub fn trefftz(p: &Vector3<f64>, a_pt: &Vector3<f64>, b_pt: &Vector3<f64>, core2
 mod tests {
     use super::*;
 
-    /// Straight segment formula by numerical quadrature of dv = dl × r/(4π|r|³).
+    /// Straight finite segment A → B, Katz & Plotkin eq. (10.115), written independently.
+    fn segment(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
+        let (r1, r2) = (p - a, p - b);
+        let r0 = b - a;
+        let c = r1.cross(&r2);
+        c / (4.0 * PI * c.norm_squared()) * r0.dot(&(r1 / r1.norm() - r2 / r2.norm()))
+    }
+
+    /// dv = dl × r/(4π|r|³) by the midpoint rule.
     fn quad(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
-        let n = 20000;
+        let n = 200_000;
         let mut v = Vector3::zeros();
         let dl = (b - a) / n as f64;
         for k in 0..n {
@@ -84,10 +97,10 @@ mod tests {
     }
 
     #[test]
-    fn horseshoe_matches_quadrature() {
-        // Legs truncated at x = 2000 m for the quadrature.
+    fn horseshoe_matches_segments_and_quadrature() {
         let (a, b) = (Vector3::new(0.1, -0.5, 0.0), Vector3::new(0.0, 0.7, 0.1));
-        let far = 2000.0;
+        // Legs to x = 1e7 m as finite segments stand for the semi-infinite ones (1e-7).
+        let far = 1e7;
         let (fa, fb) = (Vector3::new(far, a.y, a.z), Vector3::new(far, b.y, b.z));
         for p in [
             Vector3::new(0.4, 0.05, 0.02),
@@ -95,8 +108,14 @@ mod tests {
             Vector3::new(3.0, -0.2, -0.3),
         ] {
             let exact = horseshoe(&p, &a, &b, 0.0);
-            let q = quad(&p, &fa, &a) + quad(&p, &a, &b) + quad(&p, &b, &fb);
-            assert!((exact - q).norm() < 2e-5 * q.norm().max(1e-3), "{exact} vs {q}");
+            let segs = segment(&p, &fa, &a) + segment(&p, &a, &b) + segment(&p, &b, &fb);
+            assert!(
+                (exact - segs).norm() < 1e-6 * segs.norm(),
+                "{exact} vs {segs}"
+            );
+            // The bound leg alone by quadrature.
+            let q = quad(&p, &a, &b);
+            assert!((segment(&p, &a, &b) - q).norm() < 1e-6 * q.norm());
         }
     }
 

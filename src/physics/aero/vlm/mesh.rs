@@ -4,7 +4,9 @@
 //! Each half span is cut at spanwise nodes with cosine spacing, η_k = η_r + (η_t − η_r)·
 //! (1 − cos(πk/n))/2 (both ends clustered; every `[[surface.section]]` break is made a node
 //! so that kinks in chord, sweep and dihedral fall on panel edges), and each strip into
-//! `chordwise` panels of equal chord. In every panel (AVL; Katz & Plotkin, *Low-Speed
+//! `chordwise` panels (of equal chord ahead of and behind the hinge of the surface's first
+//! control, the hinge on a node; the control's span ends are spanwise nodes too). In every
+//! panel (AVL; Katz & Plotkin, *Low-Speed
 //! Aerodynamics*, 2nd ed., §12.3):
 //! - the bound leg of the horseshoe lies on the panel's quarter-chord line, from its inboard
 //!   to its outboard edge (reversed on a mirrored half so that the bound leg always points
@@ -23,16 +25,16 @@
 //! rudder). A control given by `effectiveness` τ instead of a chord fraction turns every
 //! chordwise panel by τ·δ (τ is dα_eff/dδ by definition).
 
-use crate::model::planform::{stations, station_le_geom_m};
+use crate::model::planform::{station_le_geom_m, stations};
 use crate::model::{ControlKind, Surface};
 use nalgebra::Vector3;
 
 /// Default spanwise panels per half span (wings) — see the convergence test in `mod.rs`.
-pub const DEFAULT_SPANWISE: usize = 16;
+pub const DEFAULT_SPANWISE: usize = 24;
 /// Default spanwise panels on a tail surface (horizontal or vertical), per half.
-pub const DEFAULT_SPANWISE_TAIL: usize = 8;
+pub const DEFAULT_SPANWISE_TAIL: usize = 12;
 /// Default chordwise panels.
-pub const DEFAULT_CHORDWISE: usize = 6;
+pub const DEFAULT_CHORDWISE: usize = 8;
 /// Most panels a lattice may have (the dense influence matrix is N² and its LU N³).
 pub const MAX_PANELS: usize = 4000;
 
@@ -146,8 +148,8 @@ pub fn spanwise_nodes(breaks: &[f64], n: usize) -> Vec<f64> {
 
 /// Mesh one surface (both halves if symmetric) and append it to `mesh`.
 ///
-/// `alpha0_rad` is the polar's zero-lift angle (camber), `tau_of` the control effectiveness
-/// when a control gives `effectiveness` instead of a chord fraction.
+/// `alpha0_rad` is the polar's zero-lift angle (camber); positions are relative to
+/// `reference_point`.
 pub fn add_surface(
     mesh: &mut Mesh,
     index: usize,
@@ -163,9 +165,43 @@ pub fn add_surface(
     if !(length > 0.0) {
         return Err(format!("surface `{}`: the span must be positive", s.name));
     }
-    let breaks: Vec<f64> = st.iter().map(|x| x.y_m).collect();
+    // Breaks: the sections, and the span ends of every control (so that a control covers
+    // whole strips and its derivative does not jump with the spanwise count).
+    let mut breaks: Vec<f64> = st.iter().map(|x| x.y_m).collect();
+    for c in &s.controls {
+        for f in c.span_fraction {
+            let e = eta_r + f * length;
+            if e > eta_r + 1e-9 * length && e < eta_t - 1e-9 * length {
+                breaks.push(e);
+            }
+        }
+    }
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * length);
     let nodes = spanwise_nodes(&breaks, counts.spanwise);
     let nc = counts.chordwise.max(1);
+    // Chordwise nodes: equal panels, with the hinge of the surface's first chord-fraction
+    // control on a node (equal panels ahead of it and behind it).
+    let xi_nodes: Vec<f64> =
+        match s
+            .controls
+            .iter()
+            .find_map(|c| match (c.chord_fraction, c.effectiveness) {
+                (Some(cf), None) if nc >= 2 => Some(1.0 - cf.clamp(0.0, 1.0)),
+                _ => None,
+            }) {
+            Some(h) if h > 0.0 && h < 1.0 => {
+                // At least two panels on the flap (one resolves its load too coarsely).
+                let behind =
+                    ((nc as f64 * (1.0 - h)).round() as usize).clamp(2.min(nc - 1), nc - 1);
+                let ahead = nc - behind;
+                (0..=ahead)
+                    .map(|k| h * k as f64 / ahead as f64)
+                    .chain((1..=behind).map(|k| h + (1.0 - h) * k as f64 / behind as f64))
+                    .collect()
+            }
+            _ => (0..=nc).map(|k| k as f64 / nc as f64).collect(),
+        };
     // Chord, LE point and twist at η.
     let at = |eta: f64| -> (f64, Vector3<f64>, f64) {
         let mut k = 0;
@@ -180,7 +216,11 @@ pub fn add_surface(
         };
         let chord = a.chord_m + t * (b.chord_m - a.chord_m);
         let twist = a.twist_rad + t * (b.twist_rad - a.twist_rad);
-        (chord, station_le_geom_m(s, &st, eta) - reference_point, twist)
+        (
+            chord,
+            station_le_geom_m(s, &st, eta) - reference_point,
+            twist,
+        )
     };
     let x = Vector3::x();
     let sides: &[f64] = if s.symmetric { &[1.0, -1.0] } else { &[1.0] };
@@ -219,8 +259,8 @@ pub fn add_surface(
             let area_strip = 0.5 * (c0 + c1) * (e1 - e0);
             let strip_index = mesh.strips.len();
             for j in 0..nc {
-                let xi0 = j as f64 / nc as f64;
-                let dxi = 1.0 / nc as f64;
+                let xi0 = xi_nodes[j];
+                let dxi = xi_nodes[j + 1] - xi_nodes[j];
                 let xb = xi0 + 0.25 * dxi;
                 let xc = xi0 + 0.75 * dxi;
                 let a = pa(xb);
@@ -270,7 +310,7 @@ pub fn add_surface(
                     cp,
                     normal,
                     dnormal,
-                    area_m2: area_strip / nc as f64,
+                    area_m2: area_strip * dxi,
                     strip: strip_index,
                 });
             }

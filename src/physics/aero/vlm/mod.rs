@@ -163,7 +163,10 @@ impl Lattice {
             q,
             polars,
             names: surfaces.iter().map(|x| x.name.clone()).collect(),
-            is_wing: surfaces.iter().map(|x| x.role == SurfaceRole::Wing).collect(),
+            is_wing: surfaces
+                .iter()
+                .map(|x| x.role == SurfaceRole::Wing)
+                .collect(),
             core2,
             reference_point_geom_m: p0,
             delta_m: Vector3::zeros(),
@@ -199,7 +202,9 @@ impl Lattice {
     pub fn compressibility_factor(air: &AirState) -> Result<f64, String> {
         let m = air.airspeed_m_s / air.speed_of_sound_m_s;
         if !(m.is_finite() && m >= 0.0) {
-            return Err(format!("the Mach number {m} is not a finite, non-negative number"));
+            return Err(format!(
+                "the Mach number {m} is not a finite, non-negative number"
+            ));
         }
         if m > MAX_MACH {
             return Err(format!(
@@ -218,7 +223,12 @@ impl Lattice {
         let mut c = [0.0; MAX_K];
         c[..3].copy_from_slice(t.as_slice());
         c[3..6].copy_from_slice(om.as_slice());
-        let d = [ctl.elevator_rad, ctl.aileron_rad, ctl.rudder_rad, ctl.flap_rad];
+        let d = [
+            ctl.elevator_rad,
+            ctl.aileron_rad,
+            ctl.rudder_rad,
+            ctl.flap_rad,
+        ];
         for (m, &slot) in self.slots.iter().enumerate() {
             for kk in 0..6 {
                 c[6 + 6 * m + kk] = d[slot] * c[kk];
@@ -427,7 +437,11 @@ impl Lattice {
     }
 
     /// Inviscid near-field force about the CG, geometry frame, N (no polar coupling).
-    pub fn inviscid_force_geom_n(&self, air: &AirState, ctl: &Controls) -> Result<Vector3<f64>, String> {
+    pub fn inviscid_force_geom_n(
+        &self,
+        air: &AirState,
+        ctl: &Controls,
+    ) -> Result<Vector3<f64>, String> {
         let ib = Self::compressibility_factor(air)?;
         let c = self.coefficients(air, ctl);
         Ok(self.inviscid(&c, air.density_kg_m3, ib).0)

@@ -16,8 +16,8 @@
 //! Σⱼ Aᵢⱼ Δxᵢⱼ ∂Γⱼ/∂w — the lag-of-downwash argument of Etkin & Reid, *Dynamics of Flight*,
 //! 3rd ed., §5.5, applied panel by panel.
 
-use super::mesh::Mesh;
 use super::influence::horseshoe;
+use super::mesh::Mesh;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 use nalgebra::Vector3;
