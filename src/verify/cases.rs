@@ -112,6 +112,9 @@ pub struct Context {
     f16_case11: OnceCell<Result<TrimResult, String>>,
     f16_case12: OnceCell<Result<TrimResult, String>>,
     stevens: OnceCell<Result<Vec<(f64, TrimResult)>, String>>,
+    /// The lattice derivative tables of lab4 and the Aerosonde (`vlm`).
+    pub(super) vlm_tables:
+        [OnceCell<Result<crate::analysis::derivatives::DerivativesReport, String>>; 2],
 }
 
 pub(super) fn shared<T: Clone>(

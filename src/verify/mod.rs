@@ -14,6 +14,7 @@
 pub mod cases;
 pub mod references;
 pub mod round_earth;
+pub mod vlm;
 
 pub use references::{parse_references, CaseReference, References};
 
@@ -215,6 +216,7 @@ pub fn all_cases() -> &'static [Case] {
         v.extend_from_slice(&round_earth::NESC_CASE_LIST);
         v.extend_from_slice(&round_earth::CORIOLIS_CASES);
         v.extend_from_slice(&base[after..]);
+        v.extend_from_slice(&vlm::VLM_CASES);
         v
     });
     &ALL

@@ -19,6 +19,7 @@
 pub mod forces;
 pub mod influence;
 pub mod mesh;
+pub mod reference;
 pub mod solve;
 pub mod viscous;
 
