@@ -44,9 +44,19 @@ pub struct Args {
     /// Summary format on stdout (table or json).
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
+    /// Surfaces models: the aerodynamics to use instead of the file's `[aero] solver`.
+    #[arg(long, value_enum)]
+    pub solver: Option<SolverArg>,
     /// Write the stability-axis table as a `model = "derivatives"` vehicle file.
     #[arg(long, value_name = "FILE.toml")]
     pub export: Option<PathBuf>,
+}
+
+/// `--solver vlm|strip`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum SolverArg {
+    Vlm,
+    Strip,
 }
 
 fn angle(flag: &str, t: &Option<String>) -> Result<f64, CliError> {
@@ -63,7 +73,22 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
             "--format csv: the derivative table has no CSV form; use table or json",
         ));
     }
-    let ac = load_aircraft(&args.vehicle).map_err(CliError::input)?;
+    let mut ac = load_aircraft(&args.vehicle).map_err(CliError::input)?;
+    if let Some(sv) = args.solver {
+        match &mut ac.aero {
+            crate::model::AeroModel::Surfaces(s) => {
+                s.solver = match sv {
+                    SolverArg::Vlm => crate::model::SurfaceSolver::Vlm,
+                    SolverArg::Strip => crate::model::SurfaceSolver::Strip,
+                }
+            }
+            _ => {
+                return Err(CliError::input_msg(
+                    "--solver applies to model = \"surfaces\" vehicles only",
+                ))
+            }
+        }
+    }
     for w in &ac.warnings {
         eprintln!("warning: {}: {}", w.location, w.message);
     }

@@ -3,6 +3,7 @@
 
 mod atmosphere;
 mod check;
+mod derivatives;
 mod earth;
 mod modes;
 mod orient;
