@@ -107,6 +107,9 @@ pub struct Part {
     pub strips: std::ops::Range<usize>,
 }
 
+/// A point on a chord line at chordwise fraction ξ.
+type ChordLine<'a> = dyn Fn(f64) -> Vector3<f64> + 'a;
+
 /// The whole mesh.
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
@@ -247,12 +250,11 @@ pub fn add_surface(
             let inner = |xi: f64| mirror(le0 + xi * c0 * x);
             let outer = |xi: f64| mirror(le1 + xi * c1 * x);
             // On a mirror the bound leg runs outboard → inboard.
-            let (pa, pb): (&dyn Fn(f64) -> Vector3<f64>, &dyn Fn(f64) -> Vector3<f64>) =
-                if side < 0.0 {
-                    (&outer, &inner)
-                } else {
-                    (&inner, &outer)
-                };
+            let (pa, pb): (&ChordLine, &ChordLine) = if side < 0.0 {
+                (&outer, &inner)
+            } else {
+                (&inner, &outer)
+            };
             let l_qc = pb(0.25) - pa(0.25);
             let width = l_qc.norm();
             let span_dir = l_qc / width;

@@ -259,8 +259,8 @@ impl Lattice {
                 idx += k - a;
                 continue;
             }
-            for b in a..k {
-                let cab = ca * c[b];
+            for cb in &c[a..k] {
+                let cab = ca * cb;
                 let e = &self.q[idx];
                 idx += 1;
                 for (s, v) in acc.iter_mut().zip(e) {
@@ -389,9 +389,9 @@ impl Lattice {
         for (i, pan) in self.mesh.panels.iter().enumerate() {
             let mut gamma = 0.0;
             let mut w = Vector3::zeros();
-            for a in 0..k {
-                gamma += self.g[i * k + a] * c[a];
-                w += self.w[i * k + a] * c[a];
+            for (a, ca) in c.iter().enumerate().take(k) {
+                gamma += self.g[i * k + a] * ca;
+                w += self.w[i * k + a] * *ca;
             }
             let mid = pan.mid();
             let v = Self::onset(&c, &mid) + ib * w;
