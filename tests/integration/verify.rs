@@ -184,6 +184,15 @@ fn stevens_lewis_f16_trim_table() {
     assert_eq!(r.iter().map(|c| c.samples).sum::<usize>(), 3 * 15);
 }
 
+/// The vortex lattice (src/verify/vlm.rs): elliptic and rectangular wings, lab4 (10
+/// derivatives) and the Aerosonde (13) against AeroSandbox 4.2.10.
+#[test]
+fn vortex_lattice_cases() {
+    let r = group("vlm.", 8);
+    assert_eq!(r[6].samples, 10);
+    assert_eq!(r[7].samples, 13);
+}
+
 #[test]
 fn every_case_belongs_to_a_tested_group() {
     let prefixes = [
@@ -208,6 +217,7 @@ fn every_case_belongs_to_a_tested_group() {
         "calisto.",
         "f16.",
         "stevens.",
+        "vlm.",
     ];
     for c in all_cases() {
         assert!(
