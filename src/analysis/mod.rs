@@ -2,6 +2,7 @@
 //! trajectories.
 
 pub mod atmosphere;
+pub mod derivatives;
 pub mod modes;
 pub mod orient;
 pub mod orient_report;

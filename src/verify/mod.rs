@@ -15,6 +15,7 @@ pub mod cases;
 pub mod references;
 pub mod report;
 pub mod round_earth;
+pub mod vlm;
 
 pub use references::{parse_references, CaseReference, References};
 
@@ -217,6 +218,7 @@ pub fn all_cases() -> &'static [Case] {
         v.extend_from_slice(&round_earth::F16_CASE_LIST);
         v.extend_from_slice(&round_earth::CORIOLIS_CASES);
         v.extend_from_slice(&base[after..]);
+        v.extend_from_slice(&vlm::VLM_CASES);
         v
     });
     &ALL
