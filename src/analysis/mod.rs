@@ -2,6 +2,7 @@
 //! trajectories.
 
 pub mod atmosphere;
+pub mod check;
 pub mod modes;
 pub mod orient;
 pub mod orient_report;

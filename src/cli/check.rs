@@ -3,13 +3,11 @@
 
 use super::common::Format;
 use super::{CliError, Outcome};
+use crate::analysis::check::CheckReport;
 use crate::input::vehicle::load_vehicle;
-use crate::model::planform::{control_tau, planform};
-use crate::model::polar::PolarSet;
 use crate::model::*;
 use crate::report::table::{num, Table};
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
-use serde_json::{json, Value as Json};
+use serde_json::Value as Json;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -29,10 +27,6 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         ));
     }
     let vehicle = load_vehicle(&args.vehicle).map_err(CliError::input)?;
-    let report = match &vehicle {
-        Vehicle::Aircraft(a) => aircraft_json(a),
-        Vehicle::Rocket(r) => rocket_json(r),
-    };
     // A rocket with a geometry: CP, CNα, CG and the static margin at lift-off, rail exit and
     // burnout (the analysis' typed result; rendered by `cli::rocket`).
     let stability = match &vehicle {
@@ -44,33 +38,25 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         }
         Vehicle::Aircraft(_) => None,
     };
-    let warnings = match &vehicle {
-        Vehicle::Aircraft(a) => &a.warnings,
-        Vehicle::Rocket(r) => &r.warnings,
-    };
+    let report = CheckReport::of(&vehicle, stability);
     let out = match args.format {
         Format::Json => {
-            let mut j = report;
-            if let Some(s) = &stability {
-                j["stability"] = serde_json::to_value(s).unwrap_or(Json::Null);
-            }
-            j["warnings"] = Json::Array(
-                warnings
-                    .iter()
-                    .map(|w| json!({"location": w.location, "message": w.message}))
-                    .collect(),
-            );
-            serde_json::to_string_pretty(&j).expect("JSON of plain values") + "\n"
+            crate::report::output::to_json("check", &report)
+                .map_err(|e| CliError::numerical(format!("JSON: {e}")))?
+                + "\n"
         }
         _ => {
-            for w in warnings {
+            for w in &report.warnings {
                 eprintln!("warning: {}: {}", w.location, w.message);
             }
+            // The tables read the report's JSON value (the same keys as `--format json`).
+            let j = serde_json::to_value(&report)
+                .map_err(|e| CliError::numerical(format!("JSON: {e}")))?;
             match &vehicle {
-                Vehicle::Aircraft(a) => aircraft_table(a, &report),
+                Vehicle::Aircraft(a) => aircraft_table(a, &j),
                 Vehicle::Rocket(r) => {
-                    let mut t = rocket_table(r, &report);
-                    if let Some(s) = &stability {
+                    let mut t = rocket_table(r, &j);
+                    if let Some(s) = &report.stability {
                         t.push('\n');
                         t.push_str(&super::rocket::stability_table(s));
                     }
@@ -98,377 +84,6 @@ fn human(x: f64) -> String {
         return s;
     }
     s.trim_end_matches('0').trim_end_matches('.').to_string()
-}
-const CLASS_NAMES: [&str; 4] = ["I", "II", "III", "IV"];
-
-fn v3(v: &Vector3<f64>) -> Json {
-    json!([v.x, v.y, v.z])
-}
-
-fn m3(m: &Matrix3<f64>) -> Json {
-    json!([
-        [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
-        [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
-        [m[(2, 0)], m[(2, 1)], m[(2, 2)]]
-    ])
-}
-
-/// Principal moments (ascending) and unit axes (body frame), each axis signed so that its
-/// largest component is positive.
-pub fn principal(j: &Matrix3<f64>) -> (Vector3<f64>, [Vector3<f64>; 3]) {
-    let e = SymmetricEigen::new(*j);
-    let mut idx = [0usize, 1, 2];
-    idx.sort_by(|&a, &b| e.eigenvalues[a].total_cmp(&e.eigenvalues[b]));
-    let axes = idx.map(|i| {
-        let mut v: Vector3<f64> = e.eigenvectors.column(i).into();
-        let k = v.iamax();
-        if v[k] < 0.0 {
-            v = -v;
-        }
-        v
-    });
-    (
-        Vector3::new(
-            e.eigenvalues[idx[0]],
-            e.eigenvalues[idx[1]],
-            e.eigenvalues[idx[2]],
-        ),
-        axes,
-    )
-}
-
-fn mass_json(m: &MassProperties) -> Json {
-    let (pm, axes) = principal(&m.inertia_body_kg_m2);
-    json!({
-        "mass_kg": m.mass_kg,
-        "cg_geom_m": v3(&m.cg_geom_m),
-        "inertia_body_kg_m2": m3(&m.inertia_body_kg_m2),
-        "principal_moments_kg_m2": v3(&pm),
-        "principal_axes_body": [v3(&axes[0]), v3(&axes[1]), v3(&axes[2])],
-    })
-}
-
-fn polar_json(p: &PolarSet) -> Json {
-    let (a0, a1) = p.alpha_range_rad();
-    json!({
-        "files": p.polars.iter().map(|x| x.file.display().to_string()).collect::<Vec<_>>(),
-        "kind": p.kind(),
-        "is_3d": p.is_3d(),
-        "reynolds": p.polars.iter().map(|x| x.reynolds).collect::<Vec<_>>(),
-        "mach": p.polars.iter().map(|x| x.mach).collect::<Vec<_>>(),
-        "alpha_min_deg": a0.to_degrees(),
-        "alpha_max_deg": a1.to_degrees(),
-        "cl_max": p.cl_max(),
-        "alpha_cl_max_deg": p.alpha_cl_max_rad().to_degrees(),
-        "lift_slope_per_rad": p.lift_slope_per_rad(),
-        "zero_lift_alpha_deg": p.zero_lift_alpha_rad().to_degrees(),
-    })
-}
-
-fn snake<T: std::fmt::Debug>(x: T) -> String {
-    let s = format!("{x:?}");
-    let mut out = String::new();
-    for (i, c) in s.chars().enumerate() {
-        if c.is_uppercase() && i > 0 {
-            out.push('_');
-        }
-        out.push(c.to_ascii_lowercase());
-    }
-    out
-}
-
-fn surface_json(s: &Surface) -> Json {
-    let p = planform(s);
-    json!({
-        "name": s.name,
-        "role": snake(s.role),
-        "area_m2": p.area_m2,
-        "span_m": p.span_m,
-        "aspect_ratio": p.aspect_ratio,
-        "taper": p.taper,
-        "mac_m": p.mac_m,
-        "mac_station_m": p.mac_station_m,
-        "mac_le_geom_m": v3(&p.mac_le_geom_m),
-        "mac_quarter_chord_geom_m": v3(&p.mac_quarter_chord_geom_m),
-        "root_le_geom_m": v3(&s.root_le_geom_m),
-        "root_chord_m": s.root_chord_m,
-        "tip_chord_m": s.tip_chord_m,
-        "sweep_le_deg": s.sweep_rad.to_degrees(),
-        "dihedral_deg": s.dihedral_rad.to_degrees(),
-        "incidence_deg": s.incidence_rad.to_degrees(),
-        "twist_deg": s.twist_rad.to_degrees(),
-        "symmetric": s.symmetric,
-        "vertical": s.vertical,
-        "sections": s.sections.len(),
-        "oswald": s.oswald,
-        "downwash_gradient": s.downwash_gradient,
-        "polar": polar_json(&s.polar),
-        "controls": s.controls.iter().map(|c| json!({
-            "kind": snake(c.kind),
-            "span_fraction": c.span_fraction,
-            "chord_fraction": c.chord_fraction,
-            "tau": control_tau(c),
-            "tau_source": if c.effectiveness.is_some() { "given" } else { "thin_aerofoil" },
-            "limits_deg": [c.limits_rad[0].to_degrees(), c.limits_rad[1].to_degrees()],
-        })).collect::<Vec<_>>(),
-    })
-}
-
-fn derivatives_json(d: &Derivatives) -> Json {
-    let deg = |l: [f64; 2]| json!([l[0].to_degrees(), l[1].to_degrees()]);
-    json!({
-        "reference_airspeed_m_s": d.reference_airspeed_m_s,
-        "CL0": d.cl0, "CL_alpha": d.cl_alpha, "CL_alphadot": d.cl_alphadot, "CL_q": d.cl_q,
-        "CL_de": d.cl_de, "CL_u": d.cl_u,
-        "CD0": d.cd0, "CD_k": d.cd_k, "CD_u": d.cd_u,
-        "Cm0": d.cm0, "Cm_alpha": d.cm_alpha, "Cm_alphadot": d.cm_alphadot, "Cm_q": d.cm_q,
-        "Cm_de": d.cm_de, "Cm_u": d.cm_u,
-        "CY_beta": d.cy_beta, "CY_p": d.cy_p, "CY_r": d.cy_r, "CY_da": d.cy_da, "CY_dr": d.cy_dr,
-        "Cl_beta": d.croll_beta, "Cl_p": d.croll_p, "Cl_r": d.croll_r, "Cl_da": d.croll_da, "Cl_dr": d.croll_dr,
-        "Cn_beta": d.cn_beta, "Cn_p": d.cn_p, "Cn_r": d.cn_r, "Cn_da": d.cn_da, "Cn_dr": d.cn_dr,
-        "CL_max": d.cl_max,
-        "elevator_limits_deg": deg(d.elevator_limits_rad),
-        "aileron_limits_deg": deg(d.aileron_limits_rad),
-        "rudder_limits_deg": deg(d.rudder_limits_rad),
-    })
-}
-
-fn propulsion_json(p: &Propulsion) -> Json {
-    let mut j = json!({
-        "lapse": p.lapse,
-        "position_geom_m": v3(&p.position_geom_m),
-        "thrust_angle_deg": p.thrust_angle_rad.to_degrees(),
-        "fuel_kg": p.fuel_kg,
-    });
-    match &p.kind {
-        EngineKind::None => j["kind"] = json!("none"),
-        EngineKind::Propeller {
-            max_power_w,
-            propeller_efficiency,
-            psfc_kg_w_s,
-            static_thrust_n,
-        } => {
-            j["kind"] = json!("propeller");
-            j["max_power_w"] = json!(max_power_w);
-            j["propeller_efficiency"] = json!(propeller_efficiency);
-            j["psfc_kg_w_s"] = json!(psfc_kg_w_s);
-            j["static_thrust_n"] = json!(static_thrust_n);
-        }
-        EngineKind::Jet {
-            max_thrust_n,
-            tsfc_kg_n_s,
-        } => {
-            j["kind"] = json!("jet");
-            j["max_thrust_n"] = json!(max_thrust_n);
-            j["tsfc_kg_n_s"] = json!(tsfc_kg_n_s);
-        }
-        EngineKind::Tables(m) => {
-            j["kind"] = json!("tables");
-            j["tables"] = bound_model_json(m);
-        }
-    }
-    j
-}
-
-fn aircraft_json(a: &Aircraft) -> Json {
-    let (speed_kind, speed) = match a.condition.airspeed {
-        AirspeedSpec::Tas(v) => ("airspeed_m_s", v),
-        AirspeedSpec::Eas(v) => ("eas_m_s", v),
-        AirspeedSpec::Mach(m) => ("mach", m),
-    };
-    let mut cond = json!({
-        "altitude_m": a.condition.altitude_m,
-        "gamma_deg": a.condition.gamma_rad.to_degrees(),
-        "bank_deg": a.condition.bank_rad.to_degrees(),
-        "temperature_offset_k": a.condition.temperature_offset_k,
-    });
-    cond[speed_kind] = json!(speed);
-    let mut j = json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "vehicle": {"kind": "aircraft", "name": a.name, "description": a.description, "file": a.source.display().to_string()},
-        "reference": {"area_m2": a.reference.area_m2, "span_m": a.reference.span_m, "chord_m": a.reference.chord_m},
-        "mass": mass_json(&a.mass),
-        "condition": cond,
-        "propulsion": propulsion_json(&a.propulsion),
-        "limits": {"load_factor": a.limits.load_factor, "max_airspeed_m_s": a.limits.max_airspeed_m_s},
-        "flying_qualities": a.flying_qualities.map(|f| json!({
-            "class": CLASS_NAMES[(f.class as usize).clamp(1, 4) - 1],
-            "category": f.category.to_string(),
-        })),
-    });
-    match &a.aero {
-        AeroModel::Surfaces(s) => {
-            j["aero_model"] = json!("surfaces");
-            j["surfaces"] = Json::Array(s.surfaces.iter().map(surface_json).collect());
-            j["bodies"] = Json::Array(
-                s.bodies
-                    .iter()
-                    .map(|b| json!({"name": b.name, "drag_area_m2": b.drag_area_m2, "Cm_alpha": b.cm_alpha, "Cn_beta": b.cn_beta}))
-                    .collect(),
-            );
-        }
-        AeroModel::Derivatives(d) => {
-            j["aero_model"] = json!("derivatives");
-            j["derivatives"] = derivatives_json(d);
-        }
-        AeroModel::Tables(t) => {
-            j["aero_model"] = json!("tables");
-            let mut tj = bound_model_json(&t.model);
-            tj["moment_reference_geom_m"] = v3(&t.moment_reference_geom_m);
-            for (k, l) in [
-                ("elevator_limits_deg", t.elevator_limits_rad),
-                ("aileron_limits_deg", t.aileron_limits_rad),
-                ("rudder_limits_deg", t.rudder_limits_rad),
-            ] {
-                tj[k] = json!([l[0].to_degrees(), l[1].to_degrees()]);
-            }
-            j["tables"] = tj;
-        }
-    }
-    j
-}
-
-/// A tabular model: its source, size and the binding of every input and output.
-fn bound_model_json(m: &crate::model::tables::binding::BoundModel) -> Json {
-    use crate::model::tables::binding::InputSource;
-    let vars = m.plan.variables();
-    let inputs: serde_json::Map<String, Json> = m
-        .plan
-        .inputs()
-        .iter()
-        .zip(&m.inputs)
-        .map(|(&slot, s)| {
-            let v = match s {
-                InputSource::Quantity { quantity, .. } => json!(quantity.name()),
-                InputSource::Constant(c) => json!(c),
-            };
-            (vars[slot].id.clone(), v)
-        })
-        .collect();
-    let outputs: serde_json::Map<String, Json> = m
-        .outputs
-        .iter()
-        .map(|b| (vars[b.slot].id.clone(), json!(b.quantity.name())))
-        .collect();
-    json!({
-        "source": m.source,
-        "model": m.plan.name,
-        "variables": vars.len(),
-        "tables": m.plan.table_count(),
-        "breakpoint_lookups": m.plan.lookup_count(),
-        "evaluation_steps": m.plan.step_count(),
-        "inputs": inputs,
-        "outputs": outputs,
-    })
-}
-
-/// Trapezoid impulse of a curve, N·s.
-fn impulse(t: &[f64], f: &[f64]) -> f64 {
-    t.windows(2)
-        .zip(f.windows(2))
-        .map(|(t, f)| 0.5 * (t[1] - t[0]) * (f[0] + f[1]))
-        .sum()
-}
-
-fn drag_json(d: &Drag) -> Json {
-    match d {
-        Drag::Constant(cd) => json!({"kind": "constant", "cd": cd}),
-        Drag::Table { mach, cd, file } => json!({
-            "kind": "table",
-            "file": file.display().to_string(),
-            "points": mach.len(),
-            "mach_min": mach.first(),
-            "mach_max": mach.last(),
-            "cd_min": cd.iter().copied().fold(f64::INFINITY, f64::min),
-            "cd_max": cd.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-        }),
-    }
-}
-
-fn dist_json(d: Option<Distribution>, to_deg: bool) -> Json {
-    let k = if to_deg {
-        180.0 / std::f64::consts::PI
-    } else {
-        1.0
-    };
-    match d {
-        None => Json::Null,
-        Some(Distribution::Normal { mean, sd }) => {
-            json!({"distribution": "normal", "mean": mean * k, "sd": sd * k})
-        }
-        Some(Distribution::Uniform { min, max }) => {
-            json!({"distribution": "uniform", "min": min * k, "max": max * k})
-        }
-    }
-}
-
-fn rocket_json(r: &Rocket) -> Json {
-    let propellant: f64 = r.stages.iter().map(|s| s.propellant_mass_kg).sum();
-    let stages: Vec<Json> = r
-        .stages
-        .iter()
-        .map(|s| {
-            let (total_impulse_n_s, kind) = match &s.thrust {
-                Thrust::Curve { t_s, thrust_n } => (impulse(t_s, thrust_n), "curve"),
-                Thrust::Constant { thrust_n, .. } => (thrust_n * s.burn_time_s, "constant"),
-            };
-            let (max_thrust_n, isp_s) = match &s.thrust {
-                Thrust::Curve { thrust_n, .. } => (
-                    thrust_n.iter().copied().fold(0.0, f64::max),
-                    total_impulse_n_s / (s.propellant_mass_kg * crate::units::G0_M_S2),
-                ),
-                Thrust::Constant { thrust_n, isp_s } => (*thrust_n, *isp_s),
-            };
-            json!({
-                "thrust": kind,
-                "motor": s.motor_name,
-                "motor_file": s.motor_file.as_ref().map(|p| p.display().to_string()),
-                "propellant_mass_kg": s.propellant_mass_kg,
-                "burn_time_s": s.burn_time_s,
-                "total_impulse_n_s": total_impulse_n_s,
-                "average_thrust_n": total_impulse_n_s / s.burn_time_s,
-                "max_thrust_n": max_thrust_n,
-                "isp_s": isp_s,
-                "separation_mass_kg": s.separation_mass_kg,
-                "drag": s.drag.as_ref().map(drag_json),
-                "diameter_m": s.diameter_m,
-            })
-        })
-        .collect();
-    let disp = r.dispersion.as_ref().map(|d| {
-        json!({
-            "thrust_scale": dist_json(d.thrust_scale, false),
-            "cd_scale": dist_json(d.cd_scale, false),
-            "dry_mass_kg": dist_json(d.dry_mass_kg, false),
-            "elevation_deg": dist_json(d.elevation_rad, true),
-            "heading_deg": dist_json(d.heading_rad, true),
-            "wind_speed_m_s": dist_json(d.wind_speed_m_s, false),
-            "wind_direction_deg": dist_json(d.wind_from_rad, true),
-        })
-    });
-    json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "vehicle": {"kind": "rocket", "name": r.name, "description": r.description, "file": r.source.display().to_string()},
-        "diameter_m": r.diameter_m,
-        "area_m2": r.area_m2,
-        "dry_mass_kg": r.dry_mass_kg,
-        "propellant_mass_kg": propellant,
-        "liftoff_mass_kg": r.dry_mass_kg + propellant,
-        "drag": drag_json(&r.drag),
-        "stages": stages,
-        "launch": {
-            "altitude_m": r.launch.altitude_m,
-            "rail_length_m": r.launch.rail_length_m,
-            "elevation_deg": r.launch.elevation_rad.to_degrees(),
-            "heading_deg": r.launch.heading_rad.to_degrees(),
-            // The surface row of the wind profile (a constant wind's only row).
-            "wind_speed_m_s": r.launch.wind.rows()[0].speed_m_s,
-            "wind_from_deg": r.launch.wind.rows()[0].from_rad.to_degrees(),
-            "pitch_program": r.launch.pitch_program.iter().map(|(t, g)| json!({"t_s": t, "gamma_deg": g.to_degrees()})).collect::<Vec<_>>(),
-            "temperature_offset_k": r.launch.temperature_offset_k,
-        },
-        "dispersion": disp,
-    })
 }
 
 // ---- tables ----

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 /// What kind of file a polar came from (detected from the content, never the extension).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum PolarKind {
     /// XFLR5 2-D foil polar (TXT or CSV).

@@ -20,8 +20,9 @@ struct Envelope<R> {
 
 /// The commands whose output has a published schema.
 /// `trim_moments` is the output of `trim --moments-only`.
-pub const COMMANDS: [&str; 8] = [
+pub const COMMANDS: [&str; 9] = [
     "atmosphere",
+    "check",
     "turn",
     "climb",
     "range",
@@ -48,6 +49,7 @@ pub fn schema_json(command: &str) -> Option<String> {
     use crate::analysis::{atmosphere, performance};
     Some(match command {
         "atmosphere" => pretty::<atmosphere::AtmosphereTable>(command),
+        "check" => pretty::<crate::analysis::check::CheckReport>(command),
         "turn" => pretty::<performance::turn::TurnReport>(command),
         "climb" => pretty::<performance::climb::ClimbReport>(command),
         "range" => pretty::<performance::range::RangeReport>(command),

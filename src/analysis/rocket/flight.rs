@@ -832,7 +832,7 @@ pub struct Landing {
 }
 
 /// The static margin at one instant.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
 pub struct MarginPoint {
     pub t_s: f64,
     pub altitude_m: f64,

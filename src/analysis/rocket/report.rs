@@ -227,7 +227,7 @@ impl LandingOut {
 }
 
 /// One component of Barrowman's build-up at Mach 0.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct ComponentOut {
     pub name: String,
     pub cn_alpha_per_rad: f64,
@@ -237,7 +237,7 @@ pub struct ComponentOut {
 /// The static stability: Barrowman's build-up at Mach 0 with the margins at lift-off and
 /// burnout mass, and the flight's margins at its own Mach number at lift-off, rail exit,
 /// burnout and their minimum over the ascent.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct StabilityOut {
     pub reference_diameter_m: f64,
     pub components: Vec<ComponentOut>,
