@@ -100,6 +100,7 @@ fn json_output_validates_against_the_published_schema() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for c in [
         "atmosphere",
+        "check",
         "turn",
         "climb",
         "range",
@@ -123,6 +124,16 @@ fn json_output_validates_against_the_published_schema() {
         "--alpha",
         "2 deg",
     ]);
+    // check (not in `examples`: it has no CSV and its tables are not every JSON number): a
+    // surfaces aircraft, a derivatives aircraft, a tables aircraft and a rocket.
+    for v in [
+        "aircraft/lab4.toml",
+        "aircraft/b747.toml",
+        "aircraft/f16_nesc.toml",
+        "aircraft/rockets/calisto.toml",
+    ] {
+        all.push(vec!["check", v]);
+    }
     for args in all {
         let schema: Value = serde_json::from_str(
             &std::fs::read_to_string(root.join(format!("docs/schema/{}.json", schema_name(&args))))
