@@ -2,6 +2,7 @@
 //! trajectories.
 
 pub mod atmosphere;
+pub mod check;
 pub mod derivatives;
 pub mod modes;
 pub mod orient;
