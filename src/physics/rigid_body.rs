@@ -187,7 +187,7 @@ mod tests {
 
     fn f16_tensor() -> Matrix3<f64> {
         // Stevens & Lewis F-16 (slug·ft², as numbers): Ixx 9496, Iyy 55814, Izz 63100,
-        // Ixz 982 (shared/refdata/f16_trim.md).
+        // Ixz 982 (Stevens, Lewis & Johnson, Aircraft Control and Simulation, 3rd ed.).
         Matrix3::new(9496.0, 0.0, -982.0, 0.0, 55814.0, 0.0, -982.0, 0.0, 63100.0)
     }
 

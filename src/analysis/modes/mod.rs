@@ -119,7 +119,7 @@ mod tests {
     use super::*;
 
     /// Boeing 747-100 at 40,000 ft, Etkin & Reid (1996) example data, as given in
-    /// /work/shared/refdata/modes_747_longitudinal.md (copied here): stability axes,
+    /// Etkin & Reid, *Dynamics of Flight*, 3rd ed., Table 6.6 (copied here): stability axes,
     /// θ0 = 0, g = 9.81 m/s².
     pub(crate) fn b747_etkin() -> LongitudinalDerivatives {
         let (w, s, c, iy, rho, u0, g) = (2.83176e6, 511.0, 8.324, 0.449e8, 0.3045, 235.9, 9.81);
