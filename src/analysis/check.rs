@@ -106,17 +106,29 @@ impl CheckReport {
                 &r.warnings,
             ),
         };
+        let mut warnings: Vec<WarningOut> = warnings
+            .iter()
+            .map(|w| WarningOut {
+                location: w.location.clone(),
+                message: w.message.clone(),
+            })
+            .collect();
+        if let CheckVehicle::Aircraft(a) = &v {
+            for (i, s) in a.surfaces.iter().flatten().enumerate() {
+                let w = s.reynolds_at_condition.and_then(|r| r.warning(&s.name));
+                if let Some(message) = w {
+                    warnings.push(WarningOut {
+                        location: format!("surface[{i}].polar"),
+                        message,
+                    });
+                }
+            }
+        }
         CheckReport {
             version: env!("CARGO_PKG_VERSION"),
             vehicle: v,
             stability,
-            warnings: warnings
-                .iter()
-                .map(|w| WarningOut {
-                    location: w.location.clone(),
-                    message: w.message.clone(),
-                })
-                .collect(),
+            warnings,
         }
     }
 }
@@ -349,7 +361,73 @@ pub struct SurfaceOut {
     pub oswald: Option<f64>,
     pub downwash_gradient: Option<f64>,
     pub polar: PolarOut,
+    /// The Reynolds numbers the file's `[condition]` gives this surface against the range its
+    /// polars cover (`None` where the condition's airspeed cannot be resolved).
+    pub reynolds_at_condition: Option<ReynoldsCoverage>,
     pub controls: Vec<ControlOut>,
+}
+
+/// The Reynolds numbers Re = V·c/ν of a surface's chords (smallest and largest, over root,
+/// tip and sections) at an airspeed and viscosity, against its polars' Reynolds range.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct ReynoldsCoverage {
+    pub airspeed_m_s: f64,
+    pub kinematic_viscosity_m2_s: f64,
+    /// At the smallest chord.
+    pub reynolds_min: f64,
+    /// At the largest chord.
+    pub reynolds_max: f64,
+    /// The polars' lowest and highest Reynolds number; `None` for a single polar or one
+    /// without a Reynolds number (used at every Re).
+    pub polar_reynolds_min: Option<f64>,
+    pub polar_reynolds_max: Option<f64>,
+    /// Every chord's Re lies within the polars' range (always true for a single polar).
+    pub covered: bool,
+}
+
+impl ReynoldsCoverage {
+    /// The coverage of surface `s` at true airspeed `v` (m/s) and kinematic viscosity `nu`
+    /// (m²/s).
+    pub fn of(s: &Surface, v: f64, nu: f64) -> ReynoldsCoverage {
+        let chords = s
+            .sections
+            .iter()
+            .map(|x| x.chord_m)
+            .chain([s.root_chord_m, s.tip_chord_m]);
+        let (cmin, cmax) = chords.fold((f64::INFINITY, 0.0_f64), |(lo, hi), c| {
+            (lo.min(c), hi.max(c))
+        });
+        let (re_lo, re_hi) = (v * cmin / nu, v * cmax / nu);
+        let range = if s.polar.polars.len() > 1 {
+            s.polar.reynolds_range()
+        } else {
+            None
+        };
+        ReynoldsCoverage {
+            airspeed_m_s: v,
+            kinematic_viscosity_m2_s: nu,
+            reynolds_min: re_lo,
+            reynolds_max: re_hi,
+            polar_reynolds_min: range.map(|r| r.0),
+            polar_reynolds_max: range.map(|r| r.1),
+            covered: range.is_none_or(|(lo, hi)| re_lo >= lo && re_hi <= hi),
+        }
+    }
+
+    /// A warning naming the surface and the numbers, when not covered.
+    pub fn warning(&self, surface: &str) -> Option<String> {
+        if self.covered {
+            return None;
+        }
+        let (lo, hi) = (self.polar_reynolds_min?, self.polar_reynolds_max?);
+        Some(format!(
+            "surface `{surface}`: at {:.1} m/s its chords give Re {:.3e} … {:.3e}, its polars cover {lo:.3e} … {hi:.3e}: the edge polar is used outside (add a polar at {:.3e})",
+            self.airspeed_m_s,
+            self.reynolds_min,
+            self.reynolds_max,
+            if self.reynolds_min < lo { self.reynolds_min } else { self.reynolds_max },
+        ))
+    }
 }
 
 /// `Debug` name of a unit enum variant in snake_case (`HorizontalTail` → `horizontal_tail`).
@@ -366,7 +444,7 @@ fn snake<T: std::fmt::Debug>(x: T) -> String {
 }
 
 impl SurfaceOut {
-    fn of(s: &Surface) -> SurfaceOut {
+    fn of(s: &Surface, condition: Option<(f64, f64)>) -> SurfaceOut {
         let p = planform(s);
         SurfaceOut {
             name: s.name.clone(),
@@ -392,6 +470,7 @@ impl SurfaceOut {
             oswald: s.oswald,
             downwash_gradient: s.downwash_gradient,
             polar: PolarOut::of(&s.polar),
+            reynolds_at_condition: condition.map(|(v, nu)| ReynoldsCoverage::of(s, v, nu)),
             controls: s.controls.iter().map(ControlOut::of).collect(),
         }
     }
@@ -664,7 +743,8 @@ impl AircraftCheck {
         match &a.aero {
             AeroModel::Surfaces(s) => {
                 out.aero_model = "surfaces";
-                out.surfaces = Some(s.surfaces.iter().map(SurfaceOut::of).collect());
+                let cond = condition_airspeed_viscosity(a);
+                out.surfaces = Some(s.surfaces.iter().map(|x| SurfaceOut::of(x, cond)).collect());
                 out.bodies = Some(
                     s.bodies
                         .iter()
@@ -694,6 +774,16 @@ impl AircraftCheck {
         }
         out
     }
+}
+
+/// The `[condition]`'s true airspeed (m/s) and kinematic viscosity (m²/s), if they resolve.
+pub fn condition_airspeed_viscosity(a: &Aircraft) -> Option<(f64, f64)> {
+    let c = &a.condition;
+    let v = crate::physics::aero::derivatives::condition_tas_m_s(a).ok()?;
+    let nu = crate::physics::atmosphere::us1976(c.altitude_m, c.temperature_offset_k)
+        .ok()?
+        .kinematic_viscosity_m2_s;
+    (v.is_finite() && v > 0.0 && nu.is_finite() && nu > 0.0).then_some((v, nu))
 }
 
 // ---- rocket ----

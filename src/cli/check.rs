@@ -205,26 +205,39 @@ fn aircraft_table(a: &Aircraft, j: &Json) -> String {
             "surface",
             "polar_kind",
             "reynolds",
-            "alpha_min_deg",
-            "alpha_max_deg",
+            "alpha_range_deg",
             "cl_max",
             "alpha_cl_max_deg",
             "lift_slope_per_rad",
             "zero_lift_alpha_deg",
+            "re_at_condition",
+            "covered",
         ])
-        .with_title("Polars");
+        .with_title("Polars (Re at condition: V·c/ν over the surface's chords)");
         for s in surfaces {
             let p = &s["polar"];
+            let rc = &s["reynolds_at_condition"];
+            let re_range = if rc.is_null() {
+                "—".to_string()
+            } else {
+                format!("{} … {}", f(&rc["reynolds_min"]), f(&rc["reynolds_max"]))
+            };
+            let covered = match rc["covered"].as_bool() {
+                Some(true) => "yes",
+                Some(false) => "NO",
+                None => "—",
+            };
             t.push([
                 f(&s["name"]),
                 f(&p["kind"]),
                 vec_str(&p["reynolds"]),
-                f(&p["alpha_min_deg"]),
-                f(&p["alpha_max_deg"]),
+                format!("{} … {}", f(&p["alpha_min_deg"]), f(&p["alpha_max_deg"])),
                 f(&p["cl_max"]),
                 f(&p["alpha_cl_max_deg"]),
                 f(&p["lift_slope_per_rad"]),
                 f(&p["zero_lift_alpha_deg"]),
+                re_range,
+                covered.to_string(),
             ]);
         }
         out += &t.render();

@@ -336,10 +336,32 @@ fn warn_limits(ac: &Aircraft, res: &TrimResult) {
         eprintln!("warning: {w}");
     }
     if res.clamped && res.table_warnings.is_empty() {
-        eprintln!(
-            "warning: a strip's Reynolds number is outside its polars' range: the edge polar was used"
+        for w in reynolds_warnings(ac, &res.condition) {
+            eprintln!("warning: {w}");
+        }
+    }
+}
+
+/// Which surfaces' chords fall outside their polars' Reynolds range at the trimmed condition
+/// (or, when none does by chord, the generic line: a polar's α range was left).
+fn reynolds_warnings(ac: &Aircraft, c: &crate::analysis::trim::TrimCondition) -> Vec<String> {
+    use crate::analysis::check::ReynoldsCoverage;
+    let nu = crate::physics::atmosphere::us1976(c.altitude_m, c.temperature_offset_k)
+        .map(|a| a.kinematic_viscosity_m2_s);
+    let mut out = Vec::new();
+    if let (crate::model::AeroModel::Surfaces(s), Ok(nu)) = (&ac.aero, nu) {
+        for surf in &s.surfaces {
+            let cov = ReynoldsCoverage::of(surf, c.airspeed_m_s, nu);
+            out.extend(cov.warning(&surf.name));
+        }
+    }
+    if out.is_empty() {
+        out.push(
+            "a strip's polar look-up left its table (α or Reynolds number): the edge value was used (`flightmech check` lists each surface's range)"
+                .into(),
         );
     }
+    out
 }
 
 fn write_stdout(s: &str) -> Result<(), CliError> {

@@ -135,7 +135,7 @@ pub const LINEAR_RANGE_TOLERANCE_CL: f64 = 0.02;
 /// d_k = (w₁+w₂)/(w₁/δ_{k−1} + w₂/δ_k), w₁ = 2h_k + h_{k−1}, w₂ = h_k + 2h_{k−1};
 /// at the ends the shape-preserving three-point formula. It depends only on the
 /// neighbouring intervals, so no table of slopes needs to be stored.
-fn pchip_slope(x: &[f64], y: &[f64], k: usize) -> f64 {
+pub(crate) fn pchip_slope(x: &[f64], y: &[f64], k: usize) -> f64 {
     let n = x.len();
     let delta = |i: usize| (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
     if n == 2 {

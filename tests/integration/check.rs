@@ -180,3 +180,32 @@ fn malformed_eng() {
         .code(2)
         .stderr(predicate::str::contains("bad_time.eng:13:4"));
 }
+
+/// Issue 12 item 3: per surface, the Reynolds numbers the file's condition gives its chords
+/// against the range its polars cover. lab4 flies 60 m/s at 3000 m, where US1976 gives
+/// ν = 1.863e-5 m²/s (NOAA/NASA/USAF, *U.S. Standard Atmosphere, 1976*, Table I, 4 digits):
+/// the fin's chords 1.80 m and 1.053 m give Re 5.797e6 and 3.392e6, beyond its NACA 0012
+/// polars' 1e6 … 4e6 — which `check` must say, naming the surface.
+#[test]
+fn reynolds_coverage_per_surface_at_the_condition() {
+    let j = json("aircraft/lab4.toml");
+    let nu = 1.863e-5;
+    let fin = &j["surfaces"][2]["reynolds_at_condition"];
+    let re_max = fin["reynolds_max"].as_f64().unwrap();
+    let re_min = fin["reynolds_min"].as_f64().unwrap();
+    assert!((re_max - 60.0 * 1.80 / nu).abs() / re_max < 5e-4, "{re_max}");
+    assert!((re_min - 60.0 * 1.053 / nu).abs() / re_min < 5e-4, "{re_min}");
+    assert_eq!(fin["polar_reynolds_max"].as_f64(), Some(4.0e6));
+    assert_eq!(fin["covered"], false);
+    // The wing (chord 1.132 m, Re 3.65e6) lies inside its 2e6 … 5e6 polars.
+    assert_eq!(j["surfaces"][0]["reynolds_at_condition"]["covered"], true);
+    let w: Vec<_> = j["warnings"].as_array().unwrap().iter().collect();
+    assert!(
+        w.iter().any(|x| x["message"].as_str().unwrap().contains("surface `fin`")
+            && x["message"].as_str().unwrap().contains("5.797e6")),
+        "{w:?}"
+    );
+    check(&["aircraft/lab4.toml"])
+        .success()
+        .stdout(predicate::str::contains("re_at_condition"));
+}

@@ -30,19 +30,33 @@ pub fn packed_len(k: usize) -> usize {
 }
 
 /// The induced velocity at every bound midpoint for every unit solution: `w[i*k + b]`.
+///
+/// The three N × N matrices of the velocity components horseshoe j induces at midpoint i
+/// (filled in parallel) times the N × K unit circulations (faer's blocked product).
 pub fn induced_at_bound(mesh: &Mesh, g: &[f64], k: usize, core2: f64) -> Vec<Vector3<f64>> {
+    use faer::Mat;
+    use rayon::prelude::*;
     let n = mesh.panels.len();
-    let mut w = vec![Vector3::zeros(); n * k];
     let p = &mesh.panels;
+    // Column-major: column j holds horseshoe j's velocity at every midpoint.
+    let mut vel = vec![Vector3::zeros(); n * n];
+    vel.par_chunks_mut(n.max(1)).enumerate().for_each(|(j, col)| {
+        for (i, v) in col.iter_mut().enumerate() {
+            *v = horseshoe(&p[i].mid(), &p[j].a, &p[j].b, core2);
+        }
+    });
+    let gm = Mat::<f64>::from_fn(n, k, |j, a| g[j * k + a]);
+    let comp: Vec<Mat<f64>> = (0..3)
+        .into_par_iter()
+        .map(|c| {
+            let v = Mat::<f64>::from_fn(n, n, |i, j| vel[j * n + i][c]);
+            &v * &gm
+        })
+        .collect();
+    let mut w = vec![Vector3::zeros(); n * k];
     for i in 0..n {
-        let m = p[i].mid();
-        let row = &mut w[i * k..(i + 1) * k];
-        for j in 0..n {
-            let v = horseshoe(&m, &p[j].a, &p[j].b, core2);
-            let gj = &g[j * k..(j + 1) * k];
-            for (wb, &gjb) in row.iter_mut().zip(gj) {
-                *wb += v * gjb;
-            }
+        for b in 0..k {
+            w[i * k + b] = Vector3::new(comp[0][(i, b)], comp[1][(i, b)], comp[2][(i, b)]);
         }
     }
     w

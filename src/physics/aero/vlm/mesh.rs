@@ -34,7 +34,7 @@ pub const DEFAULT_SPANWISE: usize = 24;
 /// Default spanwise panels on a tail surface (horizontal or vertical), per half.
 pub const DEFAULT_SPANWISE_TAIL: usize = 12;
 /// Default chordwise panels.
-pub const DEFAULT_CHORDWISE: usize = 8;
+pub const DEFAULT_CHORDWISE: usize = 12;
 /// Most panels a lattice may have (the dense influence matrix is N² and its LU N³).
 pub const MAX_PANELS: usize = 4000;
 
@@ -149,6 +149,48 @@ pub fn spanwise_nodes(breaks: &[f64], n: usize) -> Vec<f64> {
     nodes
 }
 
+/// Spanwise stations η of a fin (`vertical`) where it crosses the plane of another,
+/// symmetric surface whose two halves meet in the fin's plane (lab4's fin and its high
+/// wing). The wing's root trailing legs lie in the fin's plane at that height, and under an
+/// antisymmetric wing load (roll, sideslip with dihedral, aileron) their trailing vortex
+/// sheet passes through the fin: the sidewash on the fin jumps there. With a spanwise node
+/// at the crossing the jump falls on a panel edge and the fin's loads converge as fast as
+/// elsewhere; without it C_Yp of lab4 moves by 8 % when the lattice is refined.
+pub fn crossings(surfaces: &[Surface], i: usize) -> Vec<f64> {
+    let s = &surfaces[i];
+    if !s.vertical {
+        return Vec::new();
+    }
+    let st = stations(s);
+    let (eta_r, eta_t) = (st[0].y_m, st[st.len() - 1].y_m);
+    let z = |eta: f64| station_le_geom_m(s, &st, eta).z;
+    let (z_r, z_t) = (z(eta_r), z(eta_t));
+    let scale = (eta_t - eta_r).abs().max(1e-9);
+    let mut out = Vec::new();
+    for (j, o) in surfaces.iter().enumerate() {
+        let plane = (o.root_le_geom_m.y - s.root_le_geom_m.y).abs() < 1e-6 * scale;
+        if j == i || !o.symmetric || o.vertical || !plane {
+            continue;
+        }
+        let target = o.root_le_geom_m.z;
+        if (target - z_r) * (target - z_t) >= 0.0 {
+            continue;
+        }
+        // z(η) is monotone along a fin: bisection to 1e-12 of the span (at most 60 halvings).
+        let (mut lo, mut hi) = (eta_r, eta_t);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if (z(mid) - target) * (z_r - target) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        out.push(0.5 * (lo + hi));
+    }
+    out
+}
+
 /// Mesh one surface (both halves if symmetric) and append it to `mesh`.
 ///
 /// `alpha0_rad` is the polar's zero-lift angle (camber); positions are relative to
@@ -160,6 +202,7 @@ pub fn add_surface(
     counts: Counts,
     alpha0_rad: f64,
     reference_point: &Vector3<f64>,
+    crossings: &[f64],
 ) -> Result<(), String> {
     let st = stations(s);
     let eta_r = st[0].y_m;
@@ -179,6 +222,12 @@ pub fn add_surface(
             }
         }
     }
+    breaks.extend(
+        crossings
+            .iter()
+            .copied()
+            .filter(|&e| e > eta_r + 1e-6 * length && e < eta_t - 1e-6 * length),
+    );
     breaks.sort_by(f64::total_cmp);
     breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * length);
     let nodes = spanwise_nodes(&breaks, counts.spanwise);
@@ -194,9 +243,13 @@ pub fn add_surface(
                 _ => None,
             }) {
             Some(h) if h > 0.0 && h < 1.0 => {
-                // At least two panels on the flap (one resolves its load too coarsely).
-                let behind =
-                    ((nc as f64 * (1.0 - h)).round() as usize).clamp(2.min(nc - 1), nc - 1);
+                // Half the panels, at least, on the flap: its load peaks at the hinge and
+                // converges as 1/n in the flap's own panels (lab4's C_lδa moves 2.6 % from 2 to
+                // 4 flap panels, 1.3 % from 4 to 8), while the lift ahead of the hinge is
+                // resolved by a few.
+                let behind = ((nc as f64 * (1.0 - h)).round() as usize)
+                    .max(nc / 2)
+                    .clamp(2.min(nc - 1), nc - 1);
                 let ahead = nc - behind;
                 (0..=ahead)
                     .map(|k| h * k as f64 / ahead as f64)
@@ -259,6 +312,14 @@ pub fn add_surface(
             let width = l_qc.norm();
             let span_dir = l_qc / width;
             let area_strip = 0.5 * (c0 + c1) * (e1 - e0);
+            // Control points at the strip's mid-point in the cosine parameter
+            // φ = acos(1 − 2(η − η_r)/(η_t − η_r)) rather than at its geometric middle (the
+            // semicircle placement of Lan's quasi-vortex-lattice method, J. Aircraft 11(9),
+            // 1974, that makes cosine-spaced lattices converge as 1/n² at a free root or tip).
+            let phi = |e: f64| (1.0 - 2.0 * ((e - eta_r) / length).clamp(0.0, 1.0)).acos();
+            let e_cp = eta_r + 0.5 * length * (1.0 - (0.5 * (phi(e0) + phi(e1))).cos());
+            let t_in = ((e_cp - e0) / (e1 - e0)).clamp(0.0, 1.0);
+            let t_cp = if side < 0.0 { 1.0 - t_in } else { t_in };
             let strip_index = mesh.strips.len();
             for j in 0..nc {
                 let xi0 = xi_nodes[j];
@@ -267,7 +328,7 @@ pub fn add_surface(
                 let xc = xi0 + 0.75 * dxi;
                 let a = pa(xb);
                 let b = pb(xb);
-                let cp = 0.5 * (pa(xc) + pb(xc));
+                let cp = pa(xc) + t_cp * (pb(xc) - pa(xc));
                 let l = b - a;
                 let n0 = x.cross(&l).normalize();
                 let axis = Vector3::new(0.0, l.y, l.z).normalize();

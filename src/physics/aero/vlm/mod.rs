@@ -128,7 +128,8 @@ impl Lattice {
                 }),
                 chordwise: surf.chordwise.unwrap_or(mesh::DEFAULT_CHORDWISE),
             };
-            mesh::add_surface(&mut mesh, i, surf, counts, sp.alpha0_rad, &p0)?;
+            let crossings = mesh::crossings(surfaces, i);
+            mesh::add_surface(&mut mesh, i, surf, counts, sp.alpha0_rad, &p0, &crossings)?;
             polars.push(sp);
         }
         let slots: Vec<usize> = (0..4)
@@ -138,12 +139,12 @@ impl Lattice {
                     .any(|x| x.controls.iter().any(|c| c.kind == CONTROL_KINDS[m]))
             })
             .collect();
-        let core2 = (1e-7 * size).powi(2);
         let surface_of: Vec<usize> = mesh
             .panels
             .iter()
             .map(|p| mesh.strips[p.strip].surface)
             .collect();
+        let core2 = (1e-7 * size).powi(2);
         let sol = solve::solve(&mesh, &slots, &surface_of, core2)?;
         let k = sol.k;
         let w = forces::induced_at_bound(&mesh, &sol.g, k, core2);
@@ -315,12 +316,11 @@ impl Lattice {
             let alpha_eff = sp.alpha_eff(cl);
             let re = un_mag * st.chord_m / nu;
             let smp = sp
-                .polar
-                .sample(alpha_eff, Some(re), policy)
+                .fast
+                .sample(&sp.polar, alpha_eff, re, policy)
                 .map_err(|e| format!("surface `{}`: {e}", self.names[st.surface]))?;
             clamped |= smp.clamped;
-            let (lo, hi) = sp.polar.alpha_range_rad();
-            alpha_clamped |= alpha_eff < lo || alpha_eff > hi;
+            alpha_clamped |= sp.fast.alpha_clamped(alpha_eff);
             let cl_used = sp.limited(cl, alpha_eff, smp.cl);
             if self.is_wing[st.surface] && cl_used != cl {
                 stalled = true;

@@ -20,6 +20,7 @@ use super::influence::horseshoe;
 use super::mesh::Mesh;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
+use rayon::prelude::*;
 use nalgebra::Vector3;
 
 /// Onset basis vector k (0..6) at point p: translations x̂, ŷ, ẑ, then −ê × p.
@@ -53,9 +54,17 @@ pub fn solve(
     let n = mesh.panels.len();
     let k = 6 + 6 * slots.len() + 1;
     let p = &mesh.panels;
-    let a = Mat::<f64>::from_fn(n, n, |i, j| {
-        horseshoe(&p[i].cp, &p[j].a, &p[j].b, core2).dot(&p[i].normal)
+    // Column j is horseshoe j's normalwash at every control point (column-major storage,
+    // filled in parallel: the N² Biot–Savart evaluations are most of the set-up).
+    let mut data = vec![0.0; n * n];
+    data.par_chunks_mut(n.max(1)).enumerate().for_each(|(j, col)| {
+        for (i, x) in col.iter_mut().enumerate() {
+            *x = horseshoe(&p[i].cp, &p[j].a, &p[j].b, core2)
+                .dot(&p[i].normal);
+        }
     });
+    let a = Mat::<f64>::from_fn(n, n, |i, j| data[j * n + i]);
+    drop(data);
     let mut rhs = Mat::<f64>::zeros(n, k);
     for i in 0..n {
         for kk in 0..6 {

@@ -10,9 +10,11 @@ use std::f64::consts::PI;
 fn elliptic_wing_lift_slope() {
     // Elliptic planform, A = 8, one chordwise panel (Weissinger's ¾-chord lattice), 40
     // cosine-spaced spanwise panels per half. Reference: the same lattice in AeroSandbox
-    // 4.2.10 (`VortexLatticeMethod`, flat section, 40 sections, chordwise_resolution = 1):
-    // 4.80367 /rad — two independent implementations of one method agree to discretisation
-    // (0.5 %). A lifting surface of A = 8 lies below Prandtl's lifting line 2πA/(A + 2) =
+    // 4.2.10 (`VortexLatticeMethod`, flat section, chordwise_resolution = 1) refined to its
+    // limit — 40, 80, 160, 320 sections give 4.8041, 4.7920, 4.7855, 4.7822 /rad (its
+    // control points at the panels' geometric middles converge as 1/n), Richardson from the
+    // last two 4.7789 — within 0.5 % (this lattice's semicircle control points are converged
+    // at 40). A lifting surface of A = 8 lies below Prandtl's lifting line 2πA/(A + 2) =
     // 5.0265 (Anderson, Fundamentals of Aerodynamics, 6th ed., eq. 5.69) by the chordwise
     // induction lifting-line theory leaves out (Helmbold's estimate 2πA/(2 + √(A² + 4)) =
     // 4.906); the lifting-line value is the large-A limit, tested at A = 40 within 1 %
@@ -22,8 +24,8 @@ fn elliptic_wing_lift_slope() {
     w.chordwise = Some(1);
     let lat = Lattice::build(&[w], &Vector3::zeros(), b).unwrap();
     let cla = lift_slope(&lat, b * b / ar);
-    eprintln!("elliptic A=8: C_La {cla:.5} (AeroSandbox 4.80367, lifting line 5.0265)");
-    assert!((cla - 4.80367).abs() / 4.80367 < 0.005, "{cla}");
+    eprintln!("elliptic A=8: C_La {cla:.5} (AeroSandbox, converged, 4.7789; lifting line 5.0265)");
+    assert!((cla - 4.7789).abs() / 4.7789 < 0.005, "{cla}");
     let (b, ar) = (40.0, 40.0);
     let mut w = elliptic(b, ar, 60);
     w.chordwise = Some(1);
@@ -64,12 +66,13 @@ fn elliptic_wing_span_efficiency_and_trefftz() {
 
 #[test]
 fn rectangular_wing_against_aerosandbox() {
-    // Rectangular A = 8 flat plate (b = 8 m, c = 1 m). Reference: AeroSandbox 4.2.10
-    // `VortexLatticeMethod`, 12 chordwise × 32 cosine spanwise panels per half: C_Lα 4.6304
-    // /rad, C_lp −0.52861 (p̂ = pb/2V), the same mesh here. Strip theory would give C_lp =
-    // −a₀/6 = −1.047 and lifting-line C_Lα 5.03: the lattice's values are the
-    // lifting-surface ones. Tolerance 1 %: two implementations of one method on one mesh
-    // (AeroSandbox at 6 × 16 gives 4.6726, this code's default mesh 4.6729).
+    // Rectangular A = 8 flat plate (b = 8 m, c = 1 m), 12 chordwise × 32 cosine spanwise
+    // panels per half. Reference: AeroSandbox 4.2.10 `VortexLatticeMethod` on the same wing,
+    // 12 chordwise, refined spanwise (16, 32, 64, 128 per half: C_Lα 4.6737, 4.6309, 4.6086,
+    // 4.5972 /rad; C_lp −0.53968, −0.52863, −0.52278, −0.51978, p̂ = pb/2V), Richardson
+    // from the last two: 4.5859 and −0.51680. Strip theory would give C_lp = −a₀/6 = −1.047
+    // and lifting-line C_Lα 5.03: the lattice's values are the lifting-surface ones.
+    // Tolerance 1 %: the converged limits of two implementations of one method.
     let mut w = wing(8.0, 1.0, 1.0, 0.0);
     w.strips = Some(32);
     w.chordwise = Some(12);
@@ -89,10 +92,16 @@ fn rectangular_wing_against_aerosandbox() {
         (moment(h) - moment(-h)) / (2.0 * h)
     };
     eprintln!(
-        "rectangular A=8: C_La {cla:.4} (AeroSandbox 4.6304), C_lp {clp:.4} (AeroSandbox -0.52861)"
+        "rectangular A=8: C_La {cla:.4} (AeroSandbox 4.5859), C_lp {clp:.4} (AeroSandbox -0.51680)"
     );
-    assert!((cla - 4.6304).abs() / 4.6304 < 0.01, "{cla}");
-    assert!((clp + 0.52861).abs() / 0.52861 < 0.01, "{clp}");
+    assert!((cla - 4.5859).abs() / 4.5859 < 0.01, "{cla}");
+    assert!((clp + 0.51680).abs() / 0.51680 < 0.01, "{clp}");
+    // Converged already: half the spanwise panels changes neither by 0.1 %.
+    let mut w = wing(8.0, 1.0, 1.0, 0.0);
+    w.strips = Some(16);
+    w.chordwise = Some(12);
+    let coarse = lift_slope(&Lattice::build(&[w], &Vector3::zeros(), 8.0).unwrap(), 8.0);
+    assert!((coarse - cla).abs() / cla < 1e-3, "{coarse} vs {cla}");
 }
 
 #[test]
@@ -340,9 +349,13 @@ fn lab4_against_aerosandbox() {
     // crosses the plane of the high wing (z = 1.30 m), so the two root trailing legs of the
     // wing (both halves end at y = 0) lie in the fin's plane; under the rudder's
     // antisymmetric load they no longer cancel and induce a near-singular normalwash on
-    // the fin panels around z = 1.30 m that depends on where each code's nodes fall: the
-    // two lattices differ by 40 % there (ours −0.0965 per rad for Cn_δr, AeroSandbox
-    // −0.164), and each changes with its own mesh. A fuselage (not modelled) removes this.
+    // the fin panels around z = 1.30 m. This lattice's semicircle control points converge
+    // there (doubling the counts moves CY_δr by 0.3 %, see `defaults_are_converged`);
+    // AeroSandbox's CY_δr 0.386 per rad is 1.8 × ours (0.217) and twice the fin's own
+    // estimate S_v/S · a_v · τ ≈ 0.167 × 1.55 × 0.75 ≈ 0.19 (Helmbold's a_v at the fin's
+    // A = 1.05, thin-aerofoil τ at c_f/c = 0.4): the comparison code's value is not a
+    // reference here. On the Aerosonde (fin on the tail's plane, no crossing) the rudder
+    // derivatives agree within 3 %.
     compare(
         "lab4.toml",
         LAB4_ASB,
@@ -359,4 +372,118 @@ fn aerosonde_against_aerosandbox() {
         r.stability.get("Cm", "de").unwrap()
     );
     compare("aerosonde.toml", AEROSONDE_ASB, &[]);
+}
+
+/// The default lattice is converged (issue 12's criterion): doubling the spanwise or the
+/// chordwise counts of every surface of lab4 changes no stability derivative by more than
+/// 2 % (measured: 1.7 % for C_lδa chordwise, the hinge's 1/n convergence; 0.9 % for C_Yp
+/// spanwise; the rest below 1 %). C_np and C_nδa are left out of the relative test: at
+/// α = 0 each is a near-cancellation of the wing's and the fin's parts (−0.009 and 0.0012
+/// per rad) and moves by 0.0005 and 0.00015 absolute, which is checked against the largest
+/// yawing derivative, C_nr, instead (3 % of it).
+#[test]
+fn defaults_are_converged() {
+    use crate::analysis::derivatives::{derivatives, Point};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("aircraft/lab4.toml");
+    let base = crate::input::vehicle::load_aircraft(&path).unwrap();
+    let table = |span: usize, chord: usize| {
+        let mut ac = base.clone();
+        if let crate::model::AeroModel::Surfaces(s) = &mut ac.aero {
+            s.bodies.clear();
+            s.solver = crate::model::SurfaceSolver::Vlm;
+            for surf in &mut s.surfaces {
+                let wing = surf.role == SurfaceRole::Wing;
+                let n = if wing {
+                    mesh::DEFAULT_SPANWISE
+                } else {
+                    mesh::DEFAULT_SPANWISE_TAIL
+                };
+                surf.strips = Some(span * n);
+                surf.chordwise = Some(chord * mesh::DEFAULT_CHORDWISE);
+            }
+        }
+        let model = super::super::AeroModel::new(&ac).unwrap();
+        let p = Point {
+            airspeed_m_s: 60.0,
+            altitude_m: ac.condition.altitude_m,
+            temperature_offset_k: 0.0,
+            alpha_rad: 0.0,
+            beta_rad: 0.0,
+            controls: Controls::default(),
+        };
+        derivatives(&ac, &model, &p).unwrap()
+    };
+    let d = table(1, 1);
+    let checks: &[(&str, &str)] = &[
+        ("CL", "alpha"),
+        ("Cm", "alpha"),
+        ("CY", "beta"),
+        ("Cl", "beta"),
+        ("Cn", "beta"),
+        ("CY", "p_hat"),
+        ("Cl", "p_hat"),
+        ("CL", "q_hat"),
+        ("Cm", "q_hat"),
+        ("CY", "r_hat"),
+        ("Cl", "r_hat"),
+        ("Cn", "r_hat"),
+        ("CL", "de"),
+        ("Cm", "de"),
+        ("Cl", "da"),
+        ("CY", "dr"),
+        ("Cl", "dr"),
+        ("Cn", "dr"),
+    ];
+    for (name, fine) in [("spanwise", table(2, 1)), ("chordwise", table(1, 2))] {
+        for &(c, v) in checks {
+            let (a, b) = (d.stability.get(c, v).unwrap(), fine.stability.get(c, v).unwrap());
+            let rel = (b - a).abs() / a.abs();
+            eprintln!("{name} ×2: d{c}/d{v} {a:.5} → {b:.5} ({:+.2} %)", 100.0 * (b / a - 1.0));
+            assert!(rel <= 0.02, "{name} doubling moves d{c}/d{v} by {:.2} %", 100.0 * rel);
+        }
+        let scale = d.stability.get("Cn", "r_hat").unwrap().abs();
+        for v in ["p_hat", "da"] {
+            let (a, b) = (
+                d.stability.get("Cn", v).unwrap(),
+                fine.stability.get("Cn", v).unwrap(),
+            );
+            eprintln!("{name} ×2: dCn/d{v} {a:.5} → {b:.5} (against |Cn_r| {scale:.4})");
+            assert!((b - a).abs() <= 0.03 * scale, "Cn_{v} {a} → {b}");
+        }
+    }
+}
+
+/// The hot loop's polar evaluation (precomputed slopes, bucket index) gives exactly
+/// `PolarSet::sample`'s numbers, clamping flags included, over and beyond the tables of
+/// lab4's three polar sets (α −25° … 25°, Re 0.5e6 … 6e6) and a single polar.
+#[test]
+fn fast_polar_is_bit_identical_to_the_polar_set() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("aircraft/lab4.toml");
+    let ac = crate::input::vehicle::load_aircraft(&path).unwrap();
+    let crate::model::AeroModel::Surfaces(s) = &ac.aero else {
+        panic!("lab4 is a surfaces model")
+    };
+    let mut sets: Vec<crate::model::polar::PolarSet> =
+        s.surfaces.iter().map(|x| x.polar.clone()).collect();
+    sets.push(thin_polar());
+    let mut n = 0;
+    for set in &sets {
+        let fast = viscous::FastSet::new(set);
+        for i in 0..=1000 {
+            let a = (-25.0 + 0.05 * i as f64).to_radians();
+            for re in [0.5e6, 1.0e6, 1.7e6, 2.0e6, 3.3e6, 3.5e6, 4.9e6, 6.0e6] {
+                let slow = set.sample(a, Some(re), OutOfRange::Clamp).unwrap();
+                let f = fast.sample(set, a, re, OutOfRange::Clamp).unwrap();
+                assert_eq!(
+                    (f.cl.to_bits(), f.cd.to_bits(), f.cm.to_bits(), f.clamped),
+                    (slow.cl.to_bits(), slow.cd.to_bits(), slow.cm.to_bits(), slow.clamped),
+                    "α {a} Re {re}"
+                );
+                let e = fast.sample(set, a, re, OutOfRange::Error).is_err();
+                assert_eq!(e, set.sample(a, Some(re), OutOfRange::Error).is_err());
+                n += 1;
+            }
+        }
+    }
+    assert!(n > 30_000);
 }

@@ -16,12 +16,168 @@
 //!   redistributed to its neighbours (their iteration is not done), so beyond the onset of
 //!   stall the result is an estimate.
 
-use crate::model::polar::PolarSet;
+use crate::model::polar::{pchip_slope, OutOfRange, PolarSet};
+
+/// One polar's PCHIP in the form the hot loop wants: the Fritsch–Carlson slopes of c_l, c_d,
+/// c_m precomputed at every node (the numbers `Polar`'s own evaluation computes on each call,
+/// with the same Hermite formula, so the values are bit-identical to `PolarSet::sample`) and
+/// a uniform bucket index that finds the interval without a binary search.
+#[derive(Clone, Debug)]
+struct FastPolar {
+    x: Vec<f64>,
+    /// c_l, c_d, c_m at the nodes.
+    y: [Vec<f64>; 3],
+    /// Their PCHIP slopes at the nodes.
+    d: [Vec<f64>; 3],
+    reynolds: f64,
+    x0: f64,
+    inv_width: f64,
+    /// Per bucket: the largest node index k ≤ n − 2 with x_k ≤ the bucket's start.
+    bucket: Vec<u32>,
+}
+
+impl FastPolar {
+    fn new(p: &crate::model::polar::Polar) -> FastPolar {
+        let x = p.alpha_rad.clone();
+        let n = x.len();
+        let y = [p.cl.clone(), p.cd.clone(), p.cm.clone()];
+        let d = [0, 1, 2].map(|q| (0..n).map(|k| pchip_slope(&x, &y[q], k)).collect());
+        let nb = 4 * n;
+        let (x0, x1) = (x[0], x[n - 1]);
+        let inv_width = nb as f64 / (x1 - x0);
+        let bucket = (0..nb)
+            .map(|b| {
+                let t = x0 + b as f64 / inv_width;
+                let i = x.partition_point(|&xi| xi <= t);
+                (i.clamp(1, n - 1) - 1) as u32
+            })
+            .collect();
+        FastPolar {
+            x,
+            y,
+            d,
+            reynolds: p.reynolds.unwrap_or(f64::NAN),
+            x0,
+            inv_width,
+            bucket,
+        }
+    }
+
+    /// (c_l, c_d, c_m) at `t` inside the table: the interval of `polar::interval`, then the
+    /// Hermite cubic of `polar::pchip_eval` (value only).
+    #[inline]
+    fn eval(&self, t: f64) -> [f64; 3] {
+        let x = &self.x;
+        let n = x.len();
+        let b = (((t - self.x0) * self.inv_width) as usize).min(self.bucket.len() - 1);
+        let mut k = self.bucket[b] as usize;
+        while k > 0 && x[k] > t {
+            k -= 1;
+        }
+        while k + 2 < n && x[k + 1] <= t {
+            k += 1;
+        }
+        let h = x[k + 1] - x[k];
+        let s = (t - x[k]) / h;
+        let s2 = s * s;
+        let s3 = s2 * s;
+        [0, 1, 2].map(|q| {
+            let (y, d) = (&self.y[q], &self.d[q]);
+            let (d0, d1) = (d[k], d[k + 1]);
+            let (y0, y1) = (y[k], y[k + 1]);
+            (2.0 * s3 - 3.0 * s2 + 1.0) * y0
+                + (s3 - 2.0 * s2 + s) * h * d0
+                + (-2.0 * s3 + 3.0 * s2) * y1
+                + (s3 - s2) * h * d1
+        })
+    }
+}
+
+/// A surface's polar set for the hot loop: [`FastPolar`]s and the set's α and Re ranges.
+#[derive(Clone, Debug)]
+pub struct FastSet {
+    polars: Vec<FastPolar>,
+    alpha_lo: f64,
+    alpha_hi: f64,
+}
+
+/// What [`FastSet::sample`] gives: c_l, c_d, c_m and whether α or Re was clamped.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FastSample {
+    pub cl: f64,
+    pub cd: f64,
+    pub cm: f64,
+    pub clamped: bool,
+}
+
+impl FastSet {
+    pub fn new(set: &PolarSet) -> FastSet {
+        let (alpha_lo, alpha_hi) = set.alpha_range_rad();
+        FastSet {
+            polars: set.polars.iter().map(FastPolar::new).collect(),
+            alpha_lo,
+            alpha_hi,
+        }
+    }
+
+    /// α outside the set's common range.
+    #[inline]
+    pub fn alpha_clamped(&self, alpha_rad: f64) -> bool {
+        alpha_rad < self.alpha_lo || alpha_rad > self.alpha_hi
+    }
+
+    /// As [`PolarSet::sample`] (same clamping, same Reynolds-number interpolation, the same
+    /// numbers); an out-of-range point under `OutOfRange::Error`, or a non-finite input, is
+    /// handed to `PolarSet::sample` for its error.
+    #[inline]
+    pub fn sample(
+        &self,
+        set: &PolarSet,
+        alpha_rad: f64,
+        reynolds: f64,
+        policy: OutOfRange,
+    ) -> Result<FastSample, crate::model::polar::PolarRangeError> {
+        let ps = &self.polars;
+        let (re_lo, re_hi) = (ps[0].reynolds, ps[ps.len() - 1].reynolds);
+        let alpha_out = alpha_rad < self.alpha_lo || alpha_rad > self.alpha_hi;
+        let re_out = ps.len() > 1 && (reynolds < re_lo || reynolds > re_hi);
+        if !alpha_rad.is_finite()
+            || !reynolds.is_finite()
+            || (policy == OutOfRange::Error && (alpha_out || re_out))
+        {
+            let s = set.sample(alpha_rad, Some(reynolds), policy)?;
+            return Ok(FastSample {
+                cl: s.cl,
+                cd: s.cd,
+                cm: s.cm,
+                clamped: s.clamped,
+            });
+        }
+        let alpha = alpha_rad.clamp(self.alpha_lo, self.alpha_hi);
+        let v = if ps.len() == 1 {
+            ps[0].eval(alpha)
+        } else {
+            let re_c = reynolds.clamp(re_lo, re_hi);
+            let j = ps.partition_point(|p| p.reynolds <= re_c).clamp(1, ps.len() - 1) - 1;
+            let (a, b) = (ps[j].eval(alpha), ps[j + 1].eval(alpha));
+            let w = (re_c - ps[j].reynolds) / (ps[j + 1].reynolds - ps[j].reynolds);
+            [0, 1, 2].map(|q| a[q] + w * (b[q] - a[q]))
+        };
+        Ok(FastSample {
+            cl: v[0],
+            cd: v[1],
+            cm: v[2],
+            clamped: alpha_out || re_out,
+        })
+    }
+}
 
 /// Polar constants of a surface used by the coupling.
 #[derive(Clone, Debug)]
 pub struct SectionPolar {
     pub polar: PolarSet,
+    /// The same polars for the hot loop.
+    pub fast: FastSet,
     pub alpha0_rad: f64,
     pub lift_slope_per_rad: f64,
     pub cl_max: f64,
@@ -50,6 +206,7 @@ impl SectionPolar {
         }
         SectionPolar {
             polar: polar.clone(),
+            fast: FastSet::new(polar),
             alpha0_rad: polar.zero_lift_alpha_rad(),
             lift_slope_per_rad: polar.lift_slope_per_rad(),
             cl_max: polar.cl_max(),
