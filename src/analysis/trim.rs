@@ -297,11 +297,14 @@ impl Trimmer {
             Some(s) => unknowns_of(s, cond.is_turn()),
             None => self.first_guess(cond)?,
         };
-        let direct = self.solve(cond, &guess);
-        let sol = match direct {
-            Ok(s) => Ok(s),
-            Err(first_err) => self.continuation(cond).map_err(|_| first_err),
-        };
+        // The solver's iterations explore states it does not report: their polar clamping
+        // is not recorded; the solution's evaluation (in `finish`) is.
+        let sol = crate::physics::aero::clamp_log::unrecorded(|| {
+            match self.solve(cond, &guess) {
+                Ok(s) => Ok(s),
+                Err(first_err) => self.continuation(cond).map_err(|_| first_err),
+            }
+        });
         match sol {
             Ok(z) => self.finish(cond, &z),
             Err(Fail::Numerical(m)) => Err(TrimError::Numerical(m)),

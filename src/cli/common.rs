@@ -142,3 +142,154 @@ pub struct ConditionArgs {
     #[arg(long = "temperature-offset", allow_hyphen_values = true)]
     pub temperature_offset: Option<String>,
 }
+
+/// Smallest integrator tolerance a command accepts: below 1e-14 the error estimate of a state
+/// of order one is rounding noise (double precision resolves 2.2e-16), and the step size
+/// collapses; an `--atol` of 1e-30 used to make `orient --six-dof` run for minutes.
+pub const TOLERANCE_MIN: f64 = 1e-14;
+
+/// An integrator tolerance (`--rtol` or `--atol`, `flag` without dashes): the same bounds on
+/// every command, [1e-14, 1).
+pub fn integrator_tolerance(flag: &str, v: f64) -> Result<f64, super::CliError> {
+    if v.is_finite() && (TOLERANCE_MIN..1.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(super::CliError::input_msg(format!(
+            "--{flag} must be in [1e-14, 1), got {v:e}{}",
+            if v > 0.0 && v < TOLERANCE_MIN {
+                " (below what double precision can deliver)"
+            } else {
+                ""
+            }
+        )))
+    }
+}
+
+/// Flags whose value is a file the command writes.
+const OUTPUT_FLAGS: &[&str] = &["-o", "--output", "--plot", "--matrices", "--export", "--curves"];
+/// Flags whose value is a file the command reads (besides its positional files).
+const INPUT_FLAGS: &[&str] = &["--torque-file", "--control-file"];
+
+/// The identity of a path for comparison: canonical when it exists, else its canonical
+/// folder and its name (the file a write would create).
+fn path_identity(p: &std::path::Path) -> PathBuf {
+    if let Ok(c) = std::fs::canonicalize(p) {
+        return c;
+    }
+    let parent = match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    match (std::fs::canonicalize(&parent), p.file_name()) {
+        (Ok(d), Some(n)) => d.join(n),
+        _ => p.to_path_buf(),
+    }
+}
+
+/// Refuse, before anything runs, an output path that is one of the run's input files or
+/// another of its outputs (`orient lab4.toml -o lab4.toml` used to overwrite the vehicle
+/// file; `-o X --plot X` let one output replace the other). `args` are the command-line
+/// arguments after the program name. Positional arguments that name existing files are the
+/// inputs (vehicle files, `rocket merge` shards), with the values of `--torque-file` and
+/// `--control-file`.
+pub fn output_path_conflict(args: &[std::ffi::OsString]) -> Option<String> {
+    let mut outputs: Vec<(String, PathBuf)> = Vec::new();
+    let mut inputs: Vec<PathBuf> = Vec::new();
+    let mut i = 0;
+    while i < args.len() {
+        let a = args[i].to_string_lossy().into_owned();
+        let (flag, inline) = match a.split_once('=') {
+            Some((f, v)) if f.starts_with("--") => (f.to_string(), Some(v.to_string())),
+            _ => (a.clone(), None),
+        };
+        let is_out = OUTPUT_FLAGS.contains(&flag.as_str());
+        let is_in = INPUT_FLAGS.contains(&flag.as_str());
+        if is_out || is_in {
+            let v = match inline {
+                Some(v) => Some(PathBuf::from(v)),
+                None => {
+                    i += 1;
+                    args.get(i).map(PathBuf::from)
+                }
+            };
+            if let Some(v) = v {
+                if is_out {
+                    outputs.push((flag, v));
+                } else {
+                    inputs.push(v);
+                }
+            }
+        } else if !a.starts_with('-') && std::path::Path::new(&a).is_file() {
+            inputs.push(PathBuf::from(&a));
+        }
+        i += 1;
+    }
+    let ins: Vec<PathBuf> = inputs.iter().map(|p| path_identity(p)).collect();
+    for (k, (flag, p)) in outputs.iter().enumerate() {
+        let id = path_identity(p);
+        if let Some(j) = ins.iter().position(|x| *x == id) {
+            return Some(format!(
+                "{flag} {} is one of the run's input files ({}): writing it would destroy the input; choose another output path",
+                p.display(),
+                inputs[j].display()
+            ));
+        }
+        if let Some((other, _)) = outputs[..k].iter().find(|(_, q)| path_identity(q) == id) {
+            return Some(format!(
+                "{flag} {} is also the path given to {other}: one output would replace the other; give each output its own path",
+                p.display()
+            ));
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod output_path_tests {
+    use super::*;
+    use std::ffi::OsString;
+
+    fn args(v: &[&str]) -> Vec<OsString> {
+        v.iter().map(OsString::from).collect()
+    }
+
+    #[test]
+    fn an_output_equal_to_an_input_or_another_output_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let vehicle = dir.path().join("v.toml");
+        std::fs::write(&vehicle, "x").unwrap();
+        let v = vehicle.to_str().unwrap();
+        let o = dir.path().join("o.csv");
+        let o = o.to_str().unwrap();
+        let m = output_path_conflict(&args(&["orient", v, "-o", v])).unwrap();
+        assert!(m.contains("input"), "{m}");
+        // The same file by another spelling.
+        let other = format!("{}/./v.toml", dir.path().display());
+        assert!(output_path_conflict(&args(&["trim", v, &format!("--output={other}")])).is_some());
+        let m = output_path_conflict(&args(&["turn", v, "-o", o, "--plot", o])).unwrap();
+        assert!(m.contains("--plot") && m.contains("-o"), "{m}");
+        assert!(output_path_conflict(&args(&["modes", v, "-o", o, "--matrices", o])).is_some());
+        let tf = dir.path().join("t.csv");
+        std::fs::write(&tf, "t").unwrap();
+        let tf = tf.to_str().unwrap();
+        assert!(output_path_conflict(&args(&["orient", "--torque-file", tf, "-o", tf])).is_some());
+        // Distinct paths pass.
+        let p = dir.path().join("p.svg");
+        assert!(output_path_conflict(&args(&["turn", v, "-o", o, "--plot", p.to_str().unwrap()])).is_none());
+    }
+}
+
+/// Most rows of a sweep table (`--points`): a bound on the work known before it starts, the
+/// same as `climb`'s altitude table.
+pub const MAX_TABLE_POINTS: usize = 100_000;
+
+/// `--points`: in 2 … [`MAX_TABLE_POINTS`].
+pub fn table_points(v: usize) -> Result<usize, super::CliError> {
+    if (2..=MAX_TABLE_POINTS).contains(&v) {
+        Ok(v)
+    } else {
+        Err(super::CliError::input_msg(format!(
+            "--points {v}: give 2 … {MAX_TABLE_POINTS} speeds"
+        )))
+    }
+}

@@ -143,7 +143,17 @@ pub fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
-    match run(cli.command) {
+    let argv: Vec<std::ffi::OsString> = std::env::args_os().skip(1).collect();
+    if let Some(m) = common::output_path_conflict(&argv) {
+        eprintln!("{:?}", CliError::input_msg(m).report);
+        return ExitCode::from(2);
+    }
+    let outcome = run(cli.command);
+    // Polar clamping is never silent (docs/polars.md): whatever the command, say so.
+    for w in crate::physics::aero::clamp_log::take().map_or_else(Vec::new, |s| s.messages()) {
+        eprintln!("warning: {w}");
+    }
+    match outcome {
         Ok(Outcome::Success) => ExitCode::SUCCESS,
         Ok(Outcome::No) => ExitCode::from(1),
         Err(e) if e.code == 0 => ExitCode::SUCCESS, // stdout closed by its reader

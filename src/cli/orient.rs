@@ -657,24 +657,17 @@ fn duration_and_dt(args: &Args) -> Result<(f64, f64), CliError> {
     Ok((duration_s, dt_s))
 }
 
-/// --rtol and --atol: in (0, 1), rtol ≥ 1e-14.
+/// --rtol and --atol: in [1e-14, 1), as on every command.
 fn tolerances(args: &Args) -> Result<Tolerances, CliError> {
-    for (flag, v) in [("--rtol", args.rtol), ("--atol", args.atol)] {
-        if !(v.is_finite() && v > 0.0 && v < 1.0) {
-            return Err(CliError::input_msg(format!(
-                "{flag} must be in (0, 1) (got {v})"
-            )));
-        }
-    }
-    if args.rtol < 1e-14 {
-        return Err(CliError::input_msg(format!(
-            "--rtol {} is below what double precision can deliver (use ≥ 1e-14)",
-            args.rtol
-        )));
-    }
+    super::common::integrator_tolerance("rtol", args.rtol)?;
+    super::common::integrator_tolerance("atol", args.atol)?;
     Ok(Tolerances {
         rtol: args.rtol,
         atol: args.atol,
+        // The bound on the work: a nominal run takes hundreds of steps (the 747's 600 s
+        // flight 280); one that needs a million is stiff beyond the model (a 1e6 m fin's
+        // rate damping), and is a numerical failure, not a run of minutes.
+        max_steps: 1_000_000,
         ..Default::default()
     })
 }

@@ -165,23 +165,6 @@ fn time_flag(name: &str, text: &str) -> Result<f64, CliError> {
     }
 }
 
-/// An integrator tolerance in [lo, 1) (orient's bounds: rtol ≥ 1e-14, below which double
-/// precision cannot deliver it; atol in (0, 1)).
-fn tolerance(name: &str, v: f64, lo: f64) -> Result<f64, CliError> {
-    if v.is_finite() && v >= lo && v > 0.0 && v < 1.0 {
-        Ok(v)
-    } else {
-        Err(CliError::input_msg(format!(
-            "--{name} must be in [{lo:e}, 1), got {v}{}",
-            if v < 1e-14 && v > 0.0 && lo > 0.0 {
-                " (below what double precision can deliver)"
-            } else {
-                ""
-            }
-        )))
-    }
-}
-
 fn settings(a: &Args) -> Result<Settings, CliError> {
     let dt = time_flag("dt", &a.dt)?;
     let t_max = time_flag("t-max", &a.t_max)?;
@@ -204,8 +187,8 @@ fn settings(a: &Args) -> Result<Settings, CliError> {
             Gravity::InverseSquare
         },
         drag: !a.vacuum,
-        rtol: tolerance("rtol", a.rtol, 1e-14)?,
-        atol: tolerance("atol", a.atol, f64::MIN_POSITIVE)?,
+        rtol: super::common::integrator_tolerance("rtol", a.rtol)?,
+        atol: super::common::integrator_tolerance("atol", a.atol)?,
         t_max_s: t_max,
         output_dt_s: dt,
         mode: if a.six_dof {

@@ -335,11 +335,6 @@ fn warn_limits(ac: &Aircraft, res: &TrimResult) {
     for w in &res.table_warnings {
         eprintln!("warning: {w}");
     }
-    if res.clamped && res.table_warnings.is_empty() {
-        eprintln!(
-            "warning: a strip's Reynolds number is outside its polars' range: the edge polar was used"
-        );
-    }
 }
 
 fn write_stdout(s: &str) -> Result<(), CliError> {

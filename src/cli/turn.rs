@@ -73,7 +73,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         s.altitude_m,
         v,
         n,
-        args.points,
+        super::common::table_points(args.points)?,
     )
     .map_err(perf_error)?;
     if let Some(path) = &args.output.output {

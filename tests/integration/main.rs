@@ -10,6 +10,7 @@ mod orient;
 mod performance;
 mod plots;
 mod polars;
+mod property;
 mod report;
 mod rocket;
 mod rocket_6dof;

@@ -1408,3 +1408,45 @@ mod plots {
             .stderr(predicates::str::contains("/nonexistent-dir/o.svg"));
     }
 }
+
+/// Issue 17 item 4: a purely symmetric elevator input on a symmetric aircraft develops no
+/// sideslip, however high α goes. lab4 with the elevator 24° further up than trim pitches up
+/// past α = 90° within 10 s; its swept fin then sees the flow from its trailing edge. Before,
+/// the strips' reversed flow came out of atan2 as ±180° by the sign of a zero and was clamped
+/// to the polar's edge: β reached 0.06° and φ 0.46° by 10 s. Now only rounding (the trim's
+/// lateral controls are ~1e-15 rad) can break the symmetry.
+#[test]
+fn symmetric_elevator_input_at_high_alpha_develops_no_sideslip() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("h.csv");
+    let out = assert_cmd::Command::cargo_bin("flightmech")
+        .unwrap()
+        .arg("orient")
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/aircraft/lab4.toml"))
+        .args(["--six-dof", "--duration", "10 s", "--elevator", "-24 deg", "-o"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // The run clamps the polars (α far beyond them) and says so.
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("outside its polar"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (ia, ib, iphi) = (col("alpha_deg"), col("beta_deg"), col("phi_deg"));
+    let (mut alpha_max, mut beta_max, mut phi_max) = (0.0f64, 0.0f64, 0.0f64);
+    for l in lines {
+        let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        alpha_max = alpha_max.max(v[ia]);
+        beta_max = beta_max.max(v[ib].abs());
+        phi_max = phi_max.max(v[iphi].abs());
+    }
+    assert!(alpha_max > 60.0, "the run must reach reversed flow on the fin: α max {alpha_max}°");
+    assert!(beta_max < 1e-9, "sideslip {beta_max}° from a symmetric input");
+    assert!(phi_max < 1e-9, "bank {phi_max}° from a symmetric input");
+}

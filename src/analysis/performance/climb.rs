@@ -623,6 +623,7 @@ pub fn climb_report(
     let here = climb_optimum(model, m, h0)?;
     let ceil = ceilings(model, m)?;
     let target = to_altitude_m.or(ceil.service_m);
+    check_can_climb(model, &ceil, &here, m, h0)?;
     check_target(target, &ceil, &here, m, h0)?;
     // Table altitudes, up to the absolute ceiling.
     let top = ceil.absolute_m.unwrap_or(h0 + 20_000.0);
@@ -715,6 +716,45 @@ pub fn climb_report(
 }
 
 /// The target must lie below the absolute ceiling and above the start.
+/// The aircraft must be able to climb at the start altitude, else the answer is "no"
+/// (exit 1), naming the ceiling: a start above the service ceiling, no positive rate of
+/// climb at any speed, or no speed between the stall and the speed limit.
+fn check_can_climb(
+    model: &PerformanceModel,
+    ceil: &Ceilings,
+    here: &ClimbOptimum,
+    m: f64,
+    h0: f64,
+) -> Result<(), PerfError> {
+    let air = model.atmosphere.air(h0)?;
+    if let (Some(vs), Some(vne)) = (here.stall_speed_m_s, model.max_airspeed_m_s) {
+        if vs >= vne {
+            return Err(PerfError::Infeasible(format!(
+                "at {h0:.0} m with {m:.1} kg the stall speed, {vs:.2} m/s, is at or above the                  speed limit V_NE = {vne:.2} m/s: there is no speed to climb at"
+            )));
+        }
+    }
+    let (lo, hi) = model.speed_bounds(m, 1.0, &air);
+    if !(hi > lo) {
+        return Err(PerfError::Infeasible(format!(
+            "at {h0:.0} m with {m:.1} kg there is no speed between the stall speed ({lo:.2} m/s)              and the speed limit ({hi:.2} m/s) to climb at"
+        )));
+    }
+    if here.max_rate_of_climb_m_s < SERVICE_CEILING_RATE_M_S {
+        let ceilings = match (ceil.service_m, ceil.absolute_m) {
+            (Some(s), Some(a)) => format!("; the service ceiling is {s:.0} m, the absolute {a:.0} m"),
+            (Some(s), None) => format!("; the service ceiling is {s:.0} m"),
+            (None, Some(a)) => format!("; the absolute ceiling is {a:.0} m"),
+            (None, None) => String::from("; it has no ceiling above its start (it cannot climb at all)"),
+        };
+        return Err(PerfError::Infeasible(format!(
+            "at {h0:.0} m with {m:.1} kg the best rate of climb is {:.3} m/s (at {:.2} m/s),              below the service-ceiling rate of {SERVICE_CEILING_RATE_M_S} m/s{ceilings}",
+            here.max_rate_of_climb_m_s, here.best_rate_airspeed_m_s
+        )));
+    }
+    Ok(())
+}
+
 fn check_target(
     target: Option<f64>,
     ceil: &Ceilings,

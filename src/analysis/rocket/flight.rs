@@ -1067,7 +1067,7 @@ pub fn fly(
     .map(|s| s.speed_of_sound_m_s)
     .unwrap_or(f64::NAN);
     let ideal = model.ideal_budget(p);
-    let tol = Tolerances {
+    let mut tol = Tolerances {
         rtol: settings.rtol,
         atol: settings.atol,
         ..Tolerances::default()
@@ -1152,8 +1152,21 @@ pub fn fly(
     let mut rail_exit_margin = None;
     let mut burnout_margin = None;
     let mut calls = 0usize;
+    // The time history holds at most MAX_HISTORY_ROWS rows: the flight stops short of the
+    // time the grid would pass it, and is refused there.
+    let rows_t = if sink.is_some() {
+        MAX_HISTORY_ROWS as f64 * settings.output_dt_s
+    } else {
+        f64::INFINITY
+    };
 
     loop {
+        if run.t >= rows_t {
+            return Err(FlightError::Input(format!(
+                "the time history would have more than {MAX_HISTORY_ROWS} rows (reached at t = {:.3} s with a step of {} s): give a larger --dt",
+                run.t, settings.output_dt_s
+            )));
+        }
         calls += 1;
         if calls > MAX_CALLS {
             return Err(FlightError::Numerical(format!(
@@ -1298,7 +1311,7 @@ pub fn fly(
         let knot = motor
             .and_then(|(m, ti)| m.knots_s().iter().map(|k| k + ti).find(|&k| k > t0 + 1e-9))
             .unwrap_or(f64::INFINITY);
-        let t_stop = run.next_scheduled().min(knot).min(t_end);
+        let t_stop = run.next_scheduled().min(knot).min(t_end).min(rows_t);
         let output = if sink.is_some() {
             Output::Grid {
                 origin: 0.0,
@@ -1313,6 +1326,8 @@ pub fn fly(
                 s(&d.point(t0, &run.y, None));
             }
         }
+        // The whole flight shares one step budget (a bound known before the flight starts).
+        tol.max_steps = MAX_FLIGHT_STEPS.saturating_sub(stats.0 + stats.1).max(1);
         let result = if t_stop > t0 {
             let mut observer = |tt: f64, yy: &State| {
                 if let Some(s) = sink.as_mut() {
@@ -1925,9 +1940,23 @@ fn max_alpha(
     best
 }
 
+/// Most rows of a time history (`-o`): 10⁶ rows are about 250 MB of CSV, 10⁴ s of flight at
+/// the default 0.01 s.
+pub const MAX_HISTORY_ROWS: usize = 1_000_000;
+
+/// Most integrator steps (accepted plus rejected) of one flight, all its segments together.
+/// A nominal flight takes a few hundred to a few thousand (Calisto's 6-DOF flight: about
+/// 600); a flight that needs more is stiff beyond what the model describes (a body spinning
+/// at thousands of radians per second after an absurd thrust, mass or inertia), and would
+/// otherwise run for hours.
+pub const MAX_FLIGHT_STEPS: usize = 1_000_000;
+
 /// An integration failure, naming the quantity that became non-finite when one did.
 fn numerical_error(e: IntegrateError, diag: &Diagnostics) -> FlightError {
     match (e, diag.non_finite.get()) {
+        (IntegrateError::MaxSteps { t }, _) => FlightError::Numerical(format!(
+            "the integrator needed more than {MAX_FLIGHT_STEPS} steps and stopped at t = {t:.6} s: the flight is too stiff to integrate (a body spinning or oscillating thousands of times a second); check the thrust, masses and inertias"
+        )),
         (IntegrateError::NonFinite { t }, Some((what, tq))) => FlightError::Numerical(format!(
             "the {what} became non-finite at t = {tq:.6} s (the integration stopped at t = {t:.6} s); check the motor, drag and dispersion values"
         )),

@@ -606,11 +606,12 @@ fn surface(t: &Table) -> Res<Surface> {
             None => root_chord,
         };
         let sv = t.req("span", "\"11.318 m\"")?;
-        let span = positive(
+        // Above 1 km no surface was ever built (the largest span flown is 117 m); a 1e6 m fin
+        // made `orient --aero` run for minutes on its rate damping.
+        let span = bounded(
             &sv,
             sv.quantity(Dim::LENGTH)?,
-            (0.05, 90.0),
-            "m",
+            Bounds::exclusive((0.0, 1000.0), (0.05, 90.0), Show::Si("m")),
             "the span",
         )?;
         let taper = tip_chord / root_chord;

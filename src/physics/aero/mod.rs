@@ -17,6 +17,7 @@
 //! site: `Error` returns [`AeroError::Polar`]; `Clamp` uses the edge value and sets
 //! [`AeroForces::clamped`] so the caller can warn. `aero_forces` clamps.
 
+pub mod clamp_log;
 pub mod derivatives;
 pub mod surfaces;
 pub mod tables;

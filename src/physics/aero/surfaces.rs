@@ -51,6 +51,31 @@ pub fn flap_effectiveness(chord_fraction: f64) -> f64 {
     1.0 - (th - th.sin()) / PI
 }
 
+/// The section's angle of attack and sense for a geometric angle `alpha_geo` (flow angle
+/// from the chord, incidence, twist and controls included): (α, +1) when the flow comes
+/// from the leading edge (|α| ≤ 90° after wrapping to (−180°, 180°]); (π − α wrapped, −1)
+/// when it comes from the trailing edge, the section then being the one turned half a turn
+/// about its normal. A symmetric strip at exactly reversed flow (α = ±180°, the swept fin at
+/// high α and β = 0) gets α = 0 either way, whatever the sign of the zero that `atan2` saw.
+pub(crate) fn section_angle(alpha_geo: f64) -> (f64, f64) {
+    let a = wrap_pi(alpha_geo);
+    if a.abs() <= 0.5 * PI {
+        (a, 1.0)
+    } else {
+        (wrap_pi(PI - a), -1.0)
+    }
+}
+
+/// An angle wrapped to (−π, π]; ±π itself gives π.
+fn wrap_pi(a: f64) -> f64 {
+    let w = a - 2.0 * PI * ((a + PI) / (2.0 * PI)).floor();
+    if w <= -PI {
+        w + 2.0 * PI
+    } else {
+        w
+    }
+}
+
 /// Geometry and derived aerodynamic constants of one surface (for static-stability formulas
 /// and reports).
 #[derive(Clone, Debug, PartialEq)]
@@ -372,10 +397,14 @@ impl SurfaceModel {
         let mut alpha_clamped = false;
         let mut stalled = false;
         let mut wing_lift_n = 0.0;
+        // The strip farthest outside its polar (surface index, α, excursion), and whether a
+        // Reynolds number was outside the polars: for the clamp record.
+        let mut worst: Option<(usize, f64, f64)> = None;
+        let mut re_clamped = false;
 
         // Pass 1: wings (their lift sets the downwash); pass 2: everything else.
         for pass in 0..2 {
-            for sd in &self.surfaces {
+            for (si, sd) in self.surfaces.iter().enumerate() {
                 let is_wing = sd.summary.role == SurfaceRole::Wing;
                 if (pass == 0) != is_wing {
                     continue;
@@ -417,8 +446,14 @@ impl SurfaceModel {
                             + st.tau_a * c.aileron_rad
                             + st.tau_r * c.rudder_rad
                             + st.tau_f * c.flap_rad;
+                        // Reversed flow (the chord more than 90° from the flow): the section
+                        // sees the flow from its trailing edge. It is then the section turned
+                        // half a turn about its normal: chord −ĉ, span −ŝ, angle π − α, lift
+                        // along −l̂, moment about −ŝ, acting at its own quarter chord (the
+                        // strip's three-quarter-chord point).
+                        let (alpha_sec, sense) = section_angle(alpha_geo);
                         let alpha_eff =
-                            sd.alpha0_rad + sd.summary.span_factor * (alpha_geo - sd.alpha0_rad);
+                            sd.alpha0_rad + sd.summary.span_factor * (alpha_sec - sd.alpha0_rad);
                         let re = vn_mag * st.chord_m / nu;
                         let smp = sd.polar.sample(alpha_eff, Some(re), policy).map_err(|e| {
                             AeroError::Polar {
@@ -427,17 +462,31 @@ impl SurfaceModel {
                             }
                         })?;
                         clamped |= smp.clamped;
-                        alpha_clamped |=
-                            alpha_eff < sd.alpha_range_rad.0 || alpha_eff > sd.alpha_range_rad.1;
-                        if is_wing && alpha_eff > sd.alpha_clmax_rad {
+                        let (lo, hi) = sd.alpha_range_rad;
+                        let out = (lo - alpha_eff).max(alpha_eff - hi);
+                        if out > 0.0 {
+                            alpha_clamped = true;
+                            if worst.is_none_or(|w| out > w.2) {
+                                worst = Some((si, alpha_eff, out));
+                            }
+                        } else {
+                            re_clamped |= smp.clamped;
+                        }
+                        if is_wing && (alpha_eff > sd.alpha_clmax_rad || sense < 0.0) {
                             stalled = true;
                         }
                         let cd = smp.cd + sd.induced_factor * smp.cl * smp.cl;
                         let q_l = 0.5 * air.density_kg_m3 * vn2;
-                        let l_hat = st.hand * st.span_dir.cross(&e_hat);
+                        let l_hat = sense * st.hand * st.span_dir.cross(&e_hat);
                         let f = q_l * st.area_m2 * (smp.cl * l_hat - cd * e_hat);
-                        let m = st.r_body_m.cross(&f)
-                            + (q_l * st.area_m2 * st.chord_m * smp.cm * st.hand) * st.span_dir;
+                        let at = if sense < 0.0 {
+                            st.r_body_m - 0.5 * st.chord_m * st.chord_dir
+                        } else {
+                            st.r_body_m
+                        };
+                        let m = at.cross(&f)
+                            + (sense * q_l * st.area_m2 * st.chord_m * smp.cm * st.hand)
+                                * st.span_dir;
                         force += f;
                         moment += m;
                         part_f += f;
@@ -470,6 +519,15 @@ impl SurfaceModel {
         }
 
         self.add_bodies(air, &mut force, &mut moment, on_part);
+        if clamped {
+            super::clamp_log::record(
+                worst.map(|(si, a, _)| {
+                    let sd = &self.surfaces[si];
+                    (sd.summary.name.as_str(), a, sd.alpha_range_rad)
+                }),
+                re_clamped,
+            );
+        }
         Ok(AeroForces {
             force_body_n: force,
             moment_body_n_m: moment,
@@ -524,6 +582,9 @@ impl SurfaceModel {
         let mut force = to_body_dir(lf.force_geom_n);
         let mut moment = to_body_dir(lf.moment_geom_n_m);
         self.add_bodies(air, &mut force, &mut moment, on_part);
+        if lf.clamped {
+            super::clamp_log::record_unnamed(lf.alpha_clamped, !lf.alpha_clamped);
+        }
         Ok(AeroForces {
             force_body_n: force,
             moment_body_n_m: moment,
@@ -818,5 +879,92 @@ mod tests {
         assert!((flap_effectiveness(0.25) - 0.6090).abs() < 5e-4);
         // τ(0.5) = 1 − (π/2 − 1)/π = 0.5 + 1/π.
         assert!((flap_effectiveness(0.5) - (0.5 + 1.0 / PI)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn reversed_flow_is_the_section_turned_half_a_turn() {
+        let d = PI / 180.0;
+        // Leading-edge flow: the angle as it is.
+        assert_eq!(section_angle(10.0 * d), (10.0 * d, 1.0));
+        assert_eq!(section_angle(-90.0 * d), (-90.0 * d, 1.0));
+        // From the trailing edge: π − α, sense −1; both signed zeros of atan2 give 0.
+        for a in [PI, -PI, 0.0_f64.atan2(-1.0), (-0.0_f64).atan2(-1.0)] {
+            assert_eq!(section_angle(a), (0.0, -1.0), "{a}");
+        }
+        let (a, s) = section_angle(170.0 * d);
+        assert!((a - 10.0 * d).abs() < 1e-12 && s == -1.0);
+        let (a, s) = section_angle(-170.0 * d);
+        assert!((a + 10.0 * d).abs() < 1e-12 && s == -1.0);
+        // Beyond ±180° (incidence, twist and a control added to a flow angle near 180°).
+        let (a, s) = section_angle(190.0 * d);
+        assert!((a + 10.0 * d).abs() < 1e-12 && s == -1.0);
+        assert_eq!(section_angle(2.0 * PI + 5.0 * d).1, 1.0);
+    }
+
+    fn lab4_at(alpha_deg: f64, beta_deg: f64) -> (SurfaceModel, AirState) {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("aircraft/lab4.toml");
+        let ac = crate::input::vehicle::load_aircraft(&path).unwrap();
+        let crate::model::AeroModel::Surfaces(s) = &ac.aero else {
+            unreachable!("lab4 is a surfaces model")
+        };
+        let mut s = s.clone();
+        s.solver = SurfaceSolver::Strip;
+        let m = SurfaceModel::new(&ac, &s).unwrap();
+        let air = AirState {
+            airspeed_m_s: 60.0,
+            alpha_rad: alpha_deg.to_radians(),
+            beta_rad: beta_deg.to_radians(),
+            p_rad_s: 0.0,
+            q_rad_s: 0.0,
+            r_rad_s: 0.0,
+            alpha_dot_rad_s: 0.0,
+            density_kg_m3: 0.9093,
+            speed_of_sound_m_s: 328.6,
+            kinematic_viscosity_m2_s: 1.86e-5,
+            altitude_m: 3000.0,
+        };
+        (m, air)
+    }
+
+    /// Issue 17 item 4: lab4 (left-right symmetric; its swept fin in the plane of symmetry)
+    /// at α up to 90° and β = 0 has no side force, rolling or yawing moment. Before, the fin's
+    /// strips saw the flow from their trailing edge above α ≈ 55°, atan2 returned ±180°
+    /// (by the sign of a zero) and the polar was clamped at its edge: C_Y ≈ ±0.1.
+    #[test]
+    fn symmetric_aircraft_at_high_alpha_has_no_lateral_load() {
+        for alpha in [30.0, 55.0, 60.0, 75.0, 90.0] {
+            let (m, air) = lab4_at(alpha, 0.0);
+            let f = m
+                .forces(&air, &Controls::default(), OutOfRange::Clamp)
+                .unwrap();
+            // Scale: the longitudinal load at this α (rounding is ~1e-16 of it).
+            let scale = f.force_body_n.norm() + f.moment_body_n_m.norm();
+            assert!(scale > 1e3, "{alpha}: {scale}");
+            for (what, v) in [
+                ("Y", f.force_body_n.y),
+                ("L", f.moment_body_n_m.x),
+                ("N", f.moment_body_n_m.z),
+            ] {
+                assert!(v.abs() < 1e-12 * scale, "α = {alpha}°: {what} = {v} (scale {scale})");
+            }
+            assert!(f.clamped, "α = {alpha}° is beyond the polars and must say so");
+        }
+    }
+
+    /// The reversed section is continuous with sideslip: a small β at α = 60° gives a small
+    /// side force of the sign of the fin's weathercock load, not a jump.
+    #[test]
+    fn reversed_flow_side_force_is_continuous_in_beta() {
+        let y = |b: f64| {
+            let (m, air) = lab4_at(60.0, b);
+            m.forces(&air, &Controls::default(), OutOfRange::Clamp)
+                .unwrap()
+                .force_body_n
+                .y
+        };
+        let (y0, y1, y2) = (y(0.0), y(0.1), y(0.2));
+        assert!(y0.abs() < 1e-9, "{y0}");
+        assert!((y1 - y0).abs() < 0.6 * (y2 - y0).abs(), "{y0} {y1} {y2}");
+        assert!(y1.abs() < 200.0, "{y1}");
     }
 }
