@@ -299,11 +299,9 @@ impl Trimmer {
         };
         // The solver's iterations explore states it does not report: their polar clamping
         // is not recorded; the solution's evaluation (in `finish`) is.
-        let sol = crate::physics::aero::clamp_log::unrecorded(|| {
-            match self.solve(cond, &guess) {
-                Ok(s) => Ok(s),
-                Err(first_err) => self.continuation(cond).map_err(|_| first_err),
-            }
+        let sol = crate::physics::aero::clamp_log::unrecorded(|| match self.solve(cond, &guess) {
+            Ok(s) => Ok(s),
+            Err(first_err) => self.continuation(cond).map_err(|_| first_err),
         });
         match sol {
             Ok(z) => self.finish(cond, &z),

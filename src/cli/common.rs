@@ -166,7 +166,14 @@ pub fn integrator_tolerance(flag: &str, v: f64) -> Result<f64, super::CliError> 
 }
 
 /// Flags whose value is a file the command writes.
-const OUTPUT_FLAGS: &[&str] = &["-o", "--output", "--plot", "--matrices", "--export", "--curves"];
+const OUTPUT_FLAGS: &[&str] = &[
+    "-o",
+    "--output",
+    "--plot",
+    "--matrices",
+    "--export",
+    "--curves",
+];
 /// Flags whose value is a file the command reads (besides its positional files).
 const INPUT_FLAGS: &[&str] = &["--torque-file", "--control-file"];
 
@@ -275,7 +282,10 @@ mod output_path_tests {
         assert!(output_path_conflict(&args(&["orient", "--torque-file", tf, "-o", tf])).is_some());
         // Distinct paths pass.
         let p = dir.path().join("p.svg");
-        assert!(output_path_conflict(&args(&["turn", v, "-o", o, "--plot", p.to_str().unwrap()])).is_none());
+        assert!(
+            output_path_conflict(&args(&["turn", v, "-o", o, "--plot", p.to_str().unwrap()]))
+                .is_none()
+        );
     }
 }
 

@@ -47,8 +47,14 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         mass_start_kg: s.mass_kg,
         fuel_kg,
     };
-    let report = range_report(&model, s.report_echo(), cruise, args.optimum, super::common::table_points(args.points)?)
-        .map_err(perf_error)?;
+    let report = range_report(
+        &model,
+        s.report_echo(),
+        cruise,
+        args.optimum,
+        super::common::table_points(args.points)?,
+    )
+    .map_err(perf_error)?;
     if let Some(path) = &args.output.output {
         write_rows(path, &report.sweep)?;
     }

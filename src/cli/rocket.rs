@@ -199,6 +199,7 @@ fn settings(a: &Args) -> Result<Settings, CliError> {
             None
         },
         air: AirModel::Us1976,
+        ..Settings::default()
     })
 }
 

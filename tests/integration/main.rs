@@ -11,6 +11,7 @@ mod performance;
 mod plots;
 mod polars;
 mod property;
+mod reliability;
 mod report;
 mod rocket;
 mod rocket_6dof;

@@ -1423,11 +1423,22 @@ fn symmetric_elevator_input_at_high_alpha_develops_no_sideslip() {
         .unwrap()
         .arg("orient")
         .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/aircraft/lab4.toml"))
-        .args(["--six-dof", "--duration", "10 s", "--elevator", "-24 deg", "-o"])
+        .args([
+            "--six-dof",
+            "--duration",
+            "10 s",
+            "--elevator",
+            "-24 deg",
+            "-o",
+        ])
         .arg(&csv)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     // The run clamps the polars (α far beyond them) and says so.
     assert!(
         String::from_utf8_lossy(&out.stderr).contains("outside its polar"),
@@ -1446,7 +1457,13 @@ fn symmetric_elevator_input_at_high_alpha_develops_no_sideslip() {
         beta_max = beta_max.max(v[ib].abs());
         phi_max = phi_max.max(v[iphi].abs());
     }
-    assert!(alpha_max > 60.0, "the run must reach reversed flow on the fin: α max {alpha_max}°");
-    assert!(beta_max < 1e-9, "sideslip {beta_max}° from a symmetric input");
+    assert!(
+        alpha_max > 60.0,
+        "the run must reach reversed flow on the fin: α max {alpha_max}°"
+    );
+    assert!(
+        beta_max < 1e-9,
+        "sideslip {beta_max}° from a symmetric input"
+    );
     assert!(phi_max < 1e-9, "bank {phi_max}° from a symmetric input");
 }

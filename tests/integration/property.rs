@@ -83,14 +83,32 @@ const CONDITION: &[(&str, Kind)] = &[
     ("--bank", Kind::Q(30.0, ANGLE)),
     ("--load-factor", Kind::Num(1.5)),
     ("--mass", Kind::Q(1000.0, MASS)),
-    ("--cg", Kind::Text(&["25 %MAC", "0.3 m", "-0.2 m", "nan %MAC", "200 %MAC", "1e300 m"])),
+    (
+        "--cg",
+        Kind::Text(&[
+            "25 %MAC", "0.3 m", "-0.2 m", "nan %MAC", "200 %MAC", "1e300 m",
+        ]),
+    ),
     ("--temperature-offset", Kind::Q(10.0, TEMP)),
 ];
 const PERFORMANCE: &[(&str, Kind)] = &[
-    ("--polar", Kind::Text(&["0.02,0.04", "0,0", "-1,0.05", "nan,1", "1e300,1e300", "0.02"])),
+    (
+        "--polar",
+        Kind::Text(&[
+            "0.02,0.04",
+            "0,0",
+            "-1,0.05",
+            "nan,1",
+            "1e300,1e300",
+            "0.02",
+        ]),
+    ),
     ("--cl-max", Kind::Num(1.4)),
     ("--max-mach", Kind::Num(0.8)),
-    ("--units", Kind::Choice(&["si", "imperial", "pilot", "metric"])),
+    (
+        "--units",
+        Kind::Choice(&["si", "imperial", "pilot", "metric"]),
+    ),
     ("--wide", Kind::Switch),
 ];
 
@@ -112,10 +130,22 @@ enum Vehicle {
 }
 
 const ORIENT: &[(&str, Kind)] = &[
-    ("--inertia", Kind::Text(&["1,2,3", "1,1,1,0,0,0", "0,1,1", "-1,2,2", "1e300,1,1", "a"])),
-    ("--torque", Kind::Text(&["0.1,0,0", "0,0,0", "nan,0,0", "1e300,0,0", "1,2"])),
-    ("--rates", Kind::Text(&["0.1,0.2,0.3", "100,0,0", "1e6,1e6,1e6", "inf,0,0"])),
-    ("--attitude", Kind::Text(&["0,0,0", "10,89.9,0", "0,90,0", "1e9,0,0"])),
+    (
+        "--inertia",
+        Kind::Text(&["1,2,3", "1,1,1,0,0,0", "0,1,1", "-1,2,2", "1e300,1,1", "a"]),
+    ),
+    (
+        "--torque",
+        Kind::Text(&["0.1,0,0", "0,0,0", "nan,0,0", "1e300,0,0", "1,2"]),
+    ),
+    (
+        "--rates",
+        Kind::Text(&["0.1,0.2,0.3", "100,0,0", "1e6,1e6,1e6", "inf,0,0"]),
+    ),
+    (
+        "--attitude",
+        Kind::Text(&["0,0,0", "10,89.9,0", "0,90,0", "1e9,0,0"]),
+    ),
     ("--duration", Kind::Q(2.0, TIME)),
     ("--dt", Kind::Q(0.05, TIME)),
     ("--rtol", Kind::Num(1e-6)),
@@ -128,16 +158,41 @@ const ORIENT: &[(&str, Kind)] = &[
     ("--elevator", Kind::Q(2.0, ANGLE)),
     ("--aileron", Kind::Q(2.0, ANGLE)),
     ("--rudder", Kind::Q(2.0, ANGLE)),
-    ("--earth", Kind::Choice(&["flat", "sphere", "wgs84", "round"])),
+    (
+        "--earth",
+        Kind::Choice(&["flat", "sphere", "wgs84", "round"]),
+    ),
     ("--no-earth-rotation", Kind::Switch),
     ("--latitude", Kind::Q(37.0, ANGLE)),
     ("--longitude", Kind::Q(-122.0, ANGLE)),
     ("--heading", Kind::Q(45.0, ANGLE)),
-    ("--turbulence", Kind::Choice(&["light", "moderate", "severe", "extreme"])),
-    ("--turbulence-model", Kind::Choice(&["dryden", "vonkarman", "x"])),
+    (
+        "--turbulence",
+        Kind::Choice(&["light", "moderate", "severe", "extreme"]),
+    ),
+    (
+        "--turbulence-model",
+        Kind::Choice(&["dryden", "vonkarman", "x"]),
+    ),
     ("--seed", Kind::Count(3)),
-    ("--gust", Kind::Text(&["w,5 m/s,50 m,1 s", "u,1e300 m/s,1 m,0 s", "q,1,1,1", "w,nan,1,1"])),
-    ("--wind", Kind::Text(&["10 m/s from 270 deg", "-5 m/s from 0 deg", "1e300 m/s from 0 deg", "x"])),
+    (
+        "--gust",
+        Kind::Text(&[
+            "w,5 m/s,50 m,1 s",
+            "u,1e300 m/s,1 m,0 s",
+            "q,1,1,1",
+            "w,nan,1,1",
+        ]),
+    ),
+    (
+        "--wind",
+        Kind::Text(&[
+            "10 m/s from 270 deg",
+            "-5 m/s from 0 deg",
+            "1e300 m/s from 0 deg",
+            "x",
+        ]),
+    ),
 ];
 const TRIM: &[(&str, Kind)] = &[
     ("--climb-rate", Kind::Q(2.0, SPEED)),
@@ -146,7 +201,16 @@ const TRIM: &[(&str, Kind)] = &[
     ("--alpha", Kind::Q(4.0, ANGLE)),
     ("--beta", Kind::Q(2.0, ANGLE)),
     ("--throttle", Kind::Num(0.5)),
-    ("--sweep-airspeed", Kind::Text(&["40:60:10", "40 m/s:60 m/s:5 m/s", "60:40:10", "1:1e9:1e-3", "nan:1:1"])),
+    (
+        "--sweep-airspeed",
+        Kind::Text(&[
+            "40:60:10",
+            "40 m/s:60 m/s:5 m/s",
+            "60:40:10",
+            "1:1e9:1e-3",
+            "nan:1:1",
+        ]),
+    ),
     ("--format", Kind::Choice(&["table", "json", "csv"])),
     ("--wide", Kind::Switch),
 ];
@@ -166,16 +230,38 @@ const MODES: &[(&str, Kind)] = &[
     ("--full", Kind::Switch),
     ("--axes", Kind::Choice(&["body", "stability", "wind", "x"])),
     ("--form", Kind::Choice(&["velocity", "angle", "x"])),
-    ("--class", Kind::Choice(&["1", "2", "3", "4", "0", "I", "9"])),
+    (
+        "--class",
+        Kind::Choice(&["1", "2", "3", "4", "0", "I", "9"]),
+    ),
     ("--category", Kind::Choice(&["A", "B", "C", "D"])),
     ("--require", Kind::Choice(&["1", "2", "3", "0", "level1"])),
-    ("--response", Kind::Choice(&["elevator-step", "elevator-pulse", "aileron-step", "rudder-pulse", "doublet", "x"])),
+    (
+        "--response",
+        Kind::Choice(&[
+            "elevator-step",
+            "elevator-pulse",
+            "aileron-step",
+            "rudder-pulse",
+            "doublet",
+            "x",
+        ]),
+    ),
     ("--duration", Kind::Q(10.0, TIME)),
     ("--amplitude", Kind::Q(1.0, ANGLE)),
     ("--width", Kind::Q(1.0, TIME)),
     ("--dt", Kind::Q(0.05, TIME)),
     ("--nonlinear", Kind::Switch),
-    ("--sweep-cg", Kind::Text(&["20:30:5", "20 %MAC:30 %MAC:5 %MAC", "30:20:5", "0:100:1e-6", "nan:1:1"])),
+    (
+        "--sweep-cg",
+        Kind::Text(&[
+            "20:30:5",
+            "20 %MAC:30 %MAC:5 %MAC",
+            "30:20:5",
+            "0:100:1e-6",
+            "nan:1:1",
+        ]),
+    ),
 ];
 const RANGE: &[(&str, Kind)] = &[
     ("--format", Kind::Choice(&["table", "json", "csv"])),
@@ -215,24 +301,87 @@ const ROCKET: &[(&str, Kind)] = &[
     ("--vacuum", Kind::Switch),
     ("--monte-carlo", Kind::Count(3)),
     ("--seed", Kind::Count(3)),
-    ("--shard", Kind::Text(&["1/2", "2/2", "3/2", "0/1", "1/0", "5/10", "x"])),
+    (
+        "--shard",
+        Kind::Text(&["1/2", "2/2", "3/2", "0/1", "1/0", "5/10", "x"]),
+    ),
     ("--threads", Kind::Count(2)),
 ];
 const CHECK: &[(&str, Kind)] = &[("--format", Kind::Choice(&["table", "json", "csv"]))];
 
 const COMMANDS: &[Cmd] = &[
-    Cmd { name: &["check"], vehicle: Vehicle::Any, flags: &[CHECK], outputs: &[] },
-    Cmd { name: &["atmosphere"], vehicle: Vehicle::None, flags: &[ATMOSPHERE], outputs: &["-o", "--plot"] },
-    Cmd { name: &["orient"], vehicle: Vehicle::Aircraft, flags: &[ORIENT], outputs: &["-o", "--plot"] },
-    Cmd { name: &["orient", "--six-dof"], vehicle: Vehicle::Aircraft, flags: &[ORIENT], outputs: &["-o", "--plot"] },
-    Cmd { name: &["orient", "--aero"], vehicle: Vehicle::Aircraft, flags: &[ORIENT], outputs: &["-o"] },
-    Cmd { name: &["trim"], vehicle: Vehicle::Aircraft, flags: &[CONDITION, TRIM], outputs: &["-o", "--plot"] },
-    Cmd { name: &["derivatives"], vehicle: Vehicle::Aircraft, flags: &[DERIVATIVES], outputs: &["--export"] },
-    Cmd { name: &["modes"], vehicle: Vehicle::Aircraft, flags: &[CONDITION, MODES], outputs: &["-o", "--matrices", "--plot"] },
-    Cmd { name: &["range"], vehicle: Vehicle::Aircraft, flags: &[CONDITION, PERFORMANCE, RANGE], outputs: &["-o"] },
-    Cmd { name: &["climb"], vehicle: Vehicle::Aircraft, flags: &[CONDITION, PERFORMANCE, CLIMB], outputs: &["-o", "--curves", "--plot"] },
-    Cmd { name: &["turn"], vehicle: Vehicle::Aircraft, flags: &[CONDITION, PERFORMANCE, TURN], outputs: &["-o", "--plot"] },
-    Cmd { name: &["rocket"], vehicle: Vehicle::Rocket, flags: &[ROCKET], outputs: &["-o", "--plot"] },
+    Cmd {
+        name: &["check"],
+        vehicle: Vehicle::Any,
+        flags: &[CHECK],
+        outputs: &[],
+    },
+    Cmd {
+        name: &["atmosphere"],
+        vehicle: Vehicle::None,
+        flags: &[ATMOSPHERE],
+        outputs: &["-o", "--plot"],
+    },
+    Cmd {
+        name: &["orient"],
+        vehicle: Vehicle::Aircraft,
+        flags: &[ORIENT],
+        outputs: &["-o", "--plot"],
+    },
+    Cmd {
+        name: &["orient", "--six-dof"],
+        vehicle: Vehicle::Aircraft,
+        flags: &[ORIENT],
+        outputs: &["-o", "--plot"],
+    },
+    Cmd {
+        name: &["orient", "--aero"],
+        vehicle: Vehicle::Aircraft,
+        flags: &[ORIENT],
+        outputs: &["-o"],
+    },
+    Cmd {
+        name: &["trim"],
+        vehicle: Vehicle::Aircraft,
+        flags: &[CONDITION, TRIM],
+        outputs: &["-o", "--plot"],
+    },
+    Cmd {
+        name: &["derivatives"],
+        vehicle: Vehicle::Aircraft,
+        flags: &[DERIVATIVES],
+        outputs: &["--export"],
+    },
+    Cmd {
+        name: &["modes"],
+        vehicle: Vehicle::Aircraft,
+        flags: &[CONDITION, MODES],
+        outputs: &["-o", "--matrices", "--plot"],
+    },
+    Cmd {
+        name: &["range"],
+        vehicle: Vehicle::Aircraft,
+        flags: &[CONDITION, PERFORMANCE, RANGE],
+        outputs: &["-o"],
+    },
+    Cmd {
+        name: &["climb"],
+        vehicle: Vehicle::Aircraft,
+        flags: &[CONDITION, PERFORMANCE, CLIMB],
+        outputs: &["-o", "--curves", "--plot"],
+    },
+    Cmd {
+        name: &["turn"],
+        vehicle: Vehicle::Aircraft,
+        flags: &[CONDITION, PERFORMANCE, TURN],
+        outputs: &["-o", "--plot"],
+    },
+    Cmd {
+        name: &["rocket"],
+        vehicle: Vehicle::Rocket,
+        flags: &[ROCKET],
+        outputs: &["-o", "--plot"],
+    },
 ];
 
 /// The example vehicles (paths relative to `aircraft/`).
@@ -250,7 +399,9 @@ const ROCKETS: &[&str] = &["rockets/bella_lui.toml", "rockets/calisto.toml"];
 /// zero, or a non-number.
 fn number(rng: &mut Rng, typical: f64) -> String {
     match rng.below(10) {
-        0 => rng.pick(&["nan", "NaN", "inf", "-inf", "1e400", "-1e400"]).to_string(),
+        0 => rng
+            .pick(&["nan", "NaN", "inf", "-inf", "1e400", "-1e400"])
+            .to_string(),
         1 => "0".into(),
         2 => format!("{}", -typical),
         3 | 4 => {
@@ -283,7 +434,9 @@ fn value(rng: &mut Rng, kind: Kind) -> Option<String> {
         Kind::Count(t) => Some(match rng.below(8) {
             0 => "-1".into(),
             1 => "0".into(),
-            2 => rng.pick(&["1e20", "18446744073709551616", "100000000", "1.5", "x"]).to_string(),
+            2 => rng
+                .pick(&["1e20", "18446744073709551616", "100000000", "1.5", "x"])
+                .to_string(),
             _ => format!("{}", 1 + rng.next() % (2 * t)),
         }),
         Kind::Choice(c) => Some(rng.pick(c).to_string()),
@@ -314,7 +467,10 @@ fn mutate_toml(rng: &mut Rng, text: &str) -> String {
         let new = match rng.below(10) {
             0 => String::new(), // delete the key
             1 => format!("{key}= \"\""),
-            2 => format!("{key}= {}", rng.pick(&["true", "\"abc\"", "[1, 2]", "{}", "1", "nan", "inf"])),
+            2 => format!(
+                "{key}= {}",
+                rng.pick(&["true", "\"abc\"", "[1, 2]", "{}", "1", "nan", "inf"])
+            ),
             _ => {
                 // A number inside the value: scale, negate, NaN, inf.
                 let spans = number_spans(val);
@@ -349,7 +505,8 @@ fn number_spans(s: &str) -> Vec<(usize, usize)> {
     let mut i = 0;
     while i < b.len() {
         let starts = b[i].is_ascii_digit()
-            && (i == 0 || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_' || b[i - 1] == b'.'));
+            && (i == 0
+                || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_' || b[i - 1] == b'.'));
         if !starts {
             i += 1;
             continue;
@@ -359,7 +516,10 @@ fn number_spans(s: &str) -> Vec<(usize, usize)> {
         while j < b.len() && (b[j].is_ascii_digit() || b[j] == b'.') {
             j += 1;
         }
-        if j + 1 < b.len() && (b[j] == b'e' || b[j] == b'E') && (b[j + 1].is_ascii_digit() || b[j + 1] == b'-') {
+        if j + 1 < b.len()
+            && (b[j] == b'e' || b[j] == b'E')
+            && (b[j + 1].is_ascii_digit() || b[j + 1] == b'-')
+        {
             j += 2;
             while j < b.len() && b[j].is_ascii_digit() {
                 j += 1;
@@ -378,7 +538,9 @@ fn number_spans(s: &str) -> Vec<(usize, usize)> {
 /// Mutate the numbers of a data file (thrust curve, drag table): one line's number.
 fn mutate_data(rng: &mut Rng, text: &str) -> String {
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
-    let data: Vec<usize> = (0..lines.len()).filter(|&i| !number_spans(&lines[i]).is_empty()).collect();
+    let data: Vec<usize> = (0..lines.len())
+        .filter(|&i| !number_spans(&lines[i]).is_empty())
+        .collect();
     if data.is_empty() {
         return text.to_string();
     }
@@ -417,7 +579,11 @@ fn build_case(seed: u64, work: &Path) -> Case {
             Vehicle::Any => rng.chance(0.3),
             _ => false,
         };
-        let file = if rocket { *rng.pick(ROCKETS) } else { *rng.pick(AIRCRAFT) };
+        let file = if rocket {
+            *rng.pick(ROCKETS)
+        } else {
+            *rng.pick(AIRCRAFT)
+        };
         let src = work.join("aircraft").join(file);
         let mut text = std::fs::read_to_string(&src).unwrap();
         if rng.chance(0.75) {
@@ -433,9 +599,17 @@ fn build_case(seed: u64, work: &Path) -> Case {
             if let Some(pos) = text.find(&format!("\"{from}")) {
                 let end = text[pos + 1..].find('"').map(|e| pos + 1 + e).unwrap();
                 let rel = &text[pos + 1..end];
-                let data = std::fs::read_to_string(src.parent().unwrap().join(rel)).unwrap_or_default();
-                let name = format!("{what}mut{seed}_{}", Path::new(rel).file_name().unwrap().to_string_lossy());
-                std::fs::write(src.parent().unwrap().join(&name), mutate_data(&mut rng, &data)).unwrap();
+                let data =
+                    std::fs::read_to_string(src.parent().unwrap().join(rel)).unwrap_or_default();
+                let name = format!(
+                    "{what}mut{seed}_{}",
+                    Path::new(rel).file_name().unwrap().to_string_lossy()
+                );
+                std::fs::write(
+                    src.parent().unwrap().join(&name),
+                    mutate_data(&mut rng, &data),
+                )
+                .unwrap();
                 text = format!("{}\"{name}\"{}", &text[..pos], &text[end + 1..]);
             }
         }
@@ -481,7 +655,13 @@ fn build_case(seed: u64, work: &Path) -> Case {
         args.push(p.to_string_lossy().into_owned());
         outputs.push(p);
     }
-    Case { seed, args, outputs, preexisting, vehicle_text }
+    Case {
+        seed,
+        args,
+        outputs,
+        preexisting,
+        vehicle_text,
+    }
 }
 
 /// A word `nan`, `inf` or `infinity` (any case) in `text`.
@@ -490,8 +670,15 @@ fn non_finite_word(text: &str) -> Option<String> {
         .find(|w| matches!(w.to_ascii_lowercase().as_str(), "nan" | "inf" | "infinity"))
         .map(|w| {
             let at = text.find(w).unwrap_or(0);
-            let lo = text[..at].char_indices().rev().nth(80).map_or(0, |(i, _)| i);
-            let hi = text[at..].char_indices().nth(80).map_or(text.len(), |(i, _)| at + i);
+            let lo = text[..at]
+                .char_indices()
+                .rev()
+                .nth(80)
+                .map_or(0, |(i, _)| i);
+            let hi = text[at..]
+                .char_indices()
+                .nth(80)
+                .map_or(text.len(), |(i, _)| at + i);
             text[lo..hi].to_string()
         })
 }
@@ -534,12 +721,22 @@ fn run_case(case: &Case, work: &Path) -> Result<(), String> {
     let stdout = String::from_utf8_lossy(&t_out.join().unwrap()).into_owned();
     let stderr = String::from_utf8_lossy(&t_err.join().unwrap()).into_owned();
     let code = status.code();
-    let tail = |s: &str| s.chars().rev().take(1500).collect::<Vec<_>>().into_iter().rev().collect::<String>();
+    let tail = |s: &str| {
+        s.chars()
+            .rev()
+            .take(1500)
+            .collect::<Vec<_>>()
+            .into_iter()
+            .rev()
+            .collect::<String>()
+    };
     if !matches!(code, Some(0..=3)) {
         return Err(format!("exit {code:?}\nstderr: {}", tail(&stderr)));
     }
     if let Some(w) = non_finite_word(&stdout) {
-        return Err(format!("non-finite number on stdout (exit {code:?}): …{w}…"));
+        return Err(format!(
+            "non-finite number on stdout (exit {code:?}): …{w}…"
+        ));
     }
     for p in &case.outputs {
         if let Ok(text) = std::fs::read(p) {
@@ -548,7 +745,10 @@ fn run_case(case: &Case, work: &Path) -> Result<(), String> {
                 continue;
             }
             if let Some(w) = non_finite_word(&text) {
-                return Err(format!("non-finite number in {} (exit {code:?}): …{w}…", p.display()));
+                return Err(format!(
+                    "non-finite number in {} (exit {code:?}): …{w}…",
+                    p.display()
+                ));
             }
         }
     }
@@ -568,7 +768,10 @@ fn run_case(case: &Case, work: &Path) -> Result<(), String> {
 /// Run `cases` cases from `first_seed` on two threads; panic listing every failure.
 fn study(first_seed: u64, cases: u64) {
     let work = tempfile::tempdir().unwrap();
-    copy_dir(&Path::new(env!("CARGO_MANIFEST_DIR")).join("aircraft"), &work.path().join("aircraft"));
+    copy_dir(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("aircraft"),
+        &work.path().join("aircraft"),
+    );
     let next = AtomicUsize::new(0);
     let failures = Mutex::new(Vec::new());
     std::thread::scope(|s| {
@@ -591,7 +794,11 @@ fn study(first_seed: u64, cases: u64) {
                             .map(|a| format!("{a:?}"))
                             .collect::<Vec<_>>()
                             .join(" "),
-                        if std::env::var_os("PROPERTY_SHOW_FILE").is_some() { file } else { String::new() }
+                        if std::env::var_os("PROPERTY_SHOW_FILE").is_some() {
+                            file
+                        } else {
+                            String::new()
+                        }
                     ));
                 }
             });
@@ -621,8 +828,14 @@ fn copy_dir(from: &Path, to: &Path) {
 
 #[test]
 fn random_mutations_of_vehicles_and_flags_hold_the_properties() {
-    let seed = std::env::var("PROPERTY_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(1);
-    let cases = std::env::var("PROPERTY_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(400);
+    let seed = std::env::var("PROPERTY_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1);
+    let cases = std::env::var("PROPERTY_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(400);
     study(seed, cases);
 }
 
@@ -636,11 +849,19 @@ fn random_mutations_large_study() {
 fn the_mutators_change_what_they_claim() {
     assert_eq!(number_spans("\"1.5 m\""), vec![(1, 4)]);
     assert_eq!(number_spans("[\"polars/naca0012_re1.0e6.txt\"]"), vec![]);
-    assert_eq!(number_spans("{ mean = 1.0, sd = -0.03 }"), vec![(9, 12), (19, 24)]);
+    assert_eq!(
+        number_spans("{ mean = 1.0, sd = -0.03 }"),
+        vec![(9, 12), (19, 24)]
+    );
     let mut rng = Rng::new(7);
     let text = "a = \"1 m\"\nb = 2\n";
-    let changed = (0..20).filter(|_| mutate_toml(&mut rng, text) != text).count();
+    let changed = (0..20)
+        .filter(|_| mutate_toml(&mut rng, text) != text)
+        .count();
     assert!(changed >= 15, "{changed}");
-    assert_eq!(non_finite_word("x 1.0 NaN y").as_deref(), Some("x 1.0 NaN y"));
+    assert_eq!(
+        non_finite_word("x 1.0 NaN y").as_deref(),
+        Some("x 1.0 NaN y")
+    );
     assert!(non_finite_word("information, infinite, nano").is_none());
 }

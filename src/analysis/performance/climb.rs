@@ -742,10 +742,14 @@ fn check_can_climb(
     }
     if here.max_rate_of_climb_m_s < SERVICE_CEILING_RATE_M_S {
         let ceilings = match (ceil.service_m, ceil.absolute_m) {
-            (Some(s), Some(a)) => format!("; the service ceiling is {s:.0} m, the absolute {a:.0} m"),
+            (Some(s), Some(a)) => {
+                format!("; the service ceiling is {s:.0} m, the absolute {a:.0} m")
+            }
             (Some(s), None) => format!("; the service ceiling is {s:.0} m"),
             (None, Some(a)) => format!("; the absolute ceiling is {a:.0} m"),
-            (None, None) => String::from("; it has no ceiling above its start (it cannot climb at all)"),
+            (None, None) => {
+                String::from("; it has no ceiling above its start (it cannot climb at all)")
+            }
         };
         return Err(PerfError::Infeasible(format!(
             "at {h0:.0} m with {m:.1} kg the best rate of climb is {:.3} m/s (at {:.2} m/s),              below the service-ceiling rate of {SERVICE_CEILING_RATE_M_S} m/s{ceilings}",

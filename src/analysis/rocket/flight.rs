@@ -101,6 +101,10 @@ pub struct Settings {
     /// None: the model's default ([`RocketModel::default_mode`]).
     pub mode: Option<FlightMode>,
     pub air: AirModel,
+    /// Most integrator steps of the flight ([`MAX_FLIGHT_STEPS`]).
+    pub max_steps: usize,
+    /// Most rows of the time history handed to the sink ([`MAX_HISTORY_ROWS`]).
+    pub max_history_rows: usize,
 }
 
 impl Default for Settings {
@@ -118,6 +122,8 @@ impl Default for Settings {
             output_dt_s: 0.01,
             mode: None,
             air: AirModel::Us1976,
+            max_steps: MAX_FLIGHT_STEPS,
+            max_history_rows: MAX_HISTORY_ROWS,
         }
     }
 }
@@ -1155,7 +1161,7 @@ pub fn fly(
     // The time history holds at most MAX_HISTORY_ROWS rows: the flight stops short of the
     // time the grid would pass it, and is refused there.
     let rows_t = if sink.is_some() {
-        MAX_HISTORY_ROWS as f64 * settings.output_dt_s
+        settings.max_history_rows as f64 * settings.output_dt_s
     } else {
         f64::INFINITY
     };
@@ -1163,8 +1169,8 @@ pub fn fly(
     loop {
         if run.t >= rows_t {
             return Err(FlightError::Input(format!(
-                "the time history would have more than {MAX_HISTORY_ROWS} rows (reached at t = {:.3} s with a step of {} s): give a larger --dt",
-                run.t, settings.output_dt_s
+                "the time history would have more than {} rows (reached at t = {:.3} s with a step of {} s): give a larger --dt",
+                settings.max_history_rows, run.t, settings.output_dt_s
             )));
         }
         calls += 1;
@@ -1327,7 +1333,7 @@ pub fn fly(
             }
         }
         // The whole flight shares one step budget (a bound known before the flight starts).
-        tol.max_steps = MAX_FLIGHT_STEPS.saturating_sub(stats.0 + stats.1).max(1);
+        tol.max_steps = settings.max_steps.saturating_sub(stats.0 + stats.1).max(1);
         let result = if t_stop > t0 {
             let mut observer = |tt: f64, yy: &State| {
                 if let Some(s) = sink.as_mut() {
@@ -1347,7 +1353,7 @@ pub fn fly(
                 output,
                 &mut observer,
             )
-            .map_err(|e| numerical_error(e, &diag))?
+            .map_err(|e| numerical_error(e, &diag, settings.max_steps))?
         } else {
             // Scheduled items due now (a zero lag, a zero inflation time).
             crate::integrate::Solution {
@@ -1366,6 +1372,7 @@ pub fn fly(
             return Err(numerical_error(
                 IntegrateError::NonFinite { t: result.t },
                 &diag,
+                settings.max_steps,
             ));
         }
         for hit in &result.events {
@@ -1952,10 +1959,10 @@ pub const MAX_HISTORY_ROWS: usize = 1_000_000;
 pub const MAX_FLIGHT_STEPS: usize = 1_000_000;
 
 /// An integration failure, naming the quantity that became non-finite when one did.
-fn numerical_error(e: IntegrateError, diag: &Diagnostics) -> FlightError {
+fn numerical_error(e: IntegrateError, diag: &Diagnostics, max_steps: usize) -> FlightError {
     match (e, diag.non_finite.get()) {
         (IntegrateError::MaxSteps { t }, _) => FlightError::Numerical(format!(
-            "the integrator needed more than {MAX_FLIGHT_STEPS} steps and stopped at t = {t:.6} s: the flight is too stiff to integrate (a body spinning or oscillating thousands of times a second); check the thrust, masses and inertias"
+            "the integrator needed more than {max_steps} steps and stopped at t = {t:.6} s: the flight is too stiff to integrate (a body spinning or oscillating thousands of times a second); check the thrust, masses and inertias"
         )),
         (IntegrateError::NonFinite { t }, Some((what, tq))) => FlightError::Numerical(format!(
             "the {what} became non-finite at t = {tq:.6} s (the integration stopped at t = {t:.6} s); check the motor, drag and dispersion values"
@@ -2244,6 +2251,56 @@ pub(crate) mod tests {
         // Against the measured flight: the verification cases bella_lui.* (src/verify).
         assert!(ap.altitude_m > 400.0 && ap.t_s > 9.0, "{ap:?}");
         assert!(ap.vertical_speed_m_s.abs() < 1e-6);
+    }
+
+    /// Issue 17 item 5: the flight's step budget is a bound on its work, whatever the
+    /// trajectory; past it the flight is a numerical failure naming the time. (The default,
+    /// 10⁶, stops a 6-DOF flight spinning after a 9e8 N motor; Bella Lui's nominal flight
+    /// takes about 100 steps, so a budget of 20 must stop it on its way up.)
+    #[test]
+    fn the_step_budget_ends_the_flight_with_a_numerical_error() {
+        let model = RocketModel::new(&bella_lui()).unwrap();
+        let s = Settings {
+            max_steps: 20,
+            ..Settings::default()
+        };
+        match fly(&model, &model.nominal, &s, None) {
+            Err(FlightError::Numerical(m)) => {
+                assert!(
+                    m.contains("more than 20 steps") && m.contains("t = "),
+                    "{m}"
+                )
+            }
+            other => panic!("{other:?}"),
+        }
+        // The default budget is far above a nominal flight.
+        assert!(fly(&model, &model.nominal, &Settings::default(), None).is_ok());
+    }
+
+    /// Issue 17 item 5: the time history stops at its row cap (`rocket --dt 1e-9 -o` wrote
+    /// 2 GB in 20 s): bad usage, exit 2, with the time it was reached; the sink got no more
+    /// than the cap's rows.
+    #[test]
+    fn the_time_history_row_cap_refuses_a_tiny_dt() {
+        let model = RocketModel::new(&bella_lui()).unwrap();
+        let s = Settings {
+            output_dt_s: 1e-6,
+            max_history_rows: 5000,
+            ..Settings::default()
+        };
+        let mut rows = 0usize;
+        let mut sink = |_p: &TrajectoryPoint| rows += 1;
+        match fly(&model, &model.nominal, &s, Some(&mut sink)) {
+            Err(FlightError::Input(m)) => {
+                assert!(
+                    m.contains("more than 5000 rows") && m.contains("--dt"),
+                    "{m}"
+                )
+            }
+            other => panic!("{other:?}"),
+        }
+        // Grid rows up to t = 5000·dt plus the rows at phase boundaries (a few).
+        assert!(rows <= 5000 + 10, "{rows}");
     }
 }
 

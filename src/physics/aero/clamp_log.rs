@@ -103,8 +103,7 @@ pub fn record(alpha: Option<(&str, f64, (f64, f64))>, reynolds: bool) {
     ALPHA_EVALUATIONS.fetch_add(1, Ordering::Relaxed);
     let out = excursion(alpha_rad, range_rad);
     let mut w = WORST.lock().unwrap_or_else(|p| p.into_inner());
-    if w
-        .as_ref()
+    if w.as_ref()
         .is_none_or(|w| out > excursion(w.alpha_rad, w.range_rad))
     {
         *w = Some(Worst {
@@ -167,7 +166,11 @@ mod tests {
         };
         let m = s.messages();
         assert_eq!(m.len(), 2);
-        assert!(m[0].contains("3 evaluations") && m[0].contains("`fin` at α = 57.3°"), "{}", m[0]);
+        assert!(
+            m[0].contains("3 evaluations") && m[0].contains("`fin` at α = 57.3°"),
+            "{}",
+            m[0]
+        );
         assert!(m[0].contains("-17.2° … 17.2°"), "{}", m[0]);
         assert!(m[1].contains("1 evaluation:"), "{}", m[1]);
         assert!(excursion(0.5, (-0.3, 0.3)) > excursion(0.4, (-0.3, 0.3)));

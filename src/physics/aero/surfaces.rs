@@ -945,9 +945,15 @@ mod tests {
                 ("L", f.moment_body_n_m.x),
                 ("N", f.moment_body_n_m.z),
             ] {
-                assert!(v.abs() < 1e-12 * scale, "α = {alpha}°: {what} = {v} (scale {scale})");
+                assert!(
+                    v.abs() < 1e-12 * scale,
+                    "α = {alpha}°: {what} = {v} (scale {scale})"
+                );
             }
-            assert!(f.clamped, "α = {alpha}° is beyond the polars and must say so");
+            assert!(
+                f.clamped,
+                "α = {alpha}° is beyond the polars and must say so"
+            );
         }
     }
 
