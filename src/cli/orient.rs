@@ -665,9 +665,9 @@ fn tolerances(args: &Args) -> Result<Tolerances, CliError> {
         rtol: args.rtol,
         atol: args.atol,
         // The bound on the work: a nominal run takes hundreds of steps (the 747's 600 s
-        // flight 280); one that needs a million is stiff beyond the model (a 1e6 m fin's
+        // flight 280); one that needs 200,000 is stiff beyond the model (a 1e6 m fin's
         // rate damping), and is a numerical failure, not a run of minutes.
-        max_steps: 1_000_000,
+        max_steps: 200_000,
         ..Default::default()
     })
 }

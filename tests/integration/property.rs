@@ -384,13 +384,17 @@ const COMMANDS: &[Cmd] = &[
     },
 ];
 
-/// The example vehicles (paths relative to `aircraft/`).
+/// A debug build of the binary (the test's own profile): the slow pairs are left out.
+const SLOW_IN_DEBUG: bool = cfg!(debug_assertions);
+
+/// The example vehicles (paths relative to `aircraft/`); the strip-model and tables
+/// aircraft first.
 const AIRCRAFT: &[&str] = &[
     "lab4.toml",
     "aerosonde.toml",
+    "f16_nesc.toml",
     "aerosonde_book.toml",
     "b747.toml",
-    "f16_nesc.toml",
     "gulfstream_iv.toml",
 ];
 const ROCKETS: &[&str] = &["rockets/bella_lui.toml", "rockets/calisto.toml"];
@@ -511,6 +515,11 @@ fn number_spans(s: &str) -> Vec<(usize, usize)> {
             i += 1;
             continue;
         }
+        // "F-16": a hyphen after a letter joins a name, it is no minus sign.
+        if i > 1 && b[i - 1] == b'-' && b[i - 2].is_ascii_alphanumeric() {
+            i += 1;
+            continue;
+        }
         let a = if i > 0 && b[i - 1] == b'-' { i - 1 } else { i };
         let mut j = i;
         while j < b.len() && (b[j].is_ascii_digit() || b[j] == b'.') {
@@ -579,10 +588,18 @@ fn build_case(seed: u64, work: &Path) -> Case {
             Vehicle::Any => rng.chance(0.3),
             _ => false,
         };
+        // The debug binary spends 30–70 s on `climb` of a strip-model or tables aircraft (a
+        // trim at every speed of every altitude; 2–5 s in release) and several on `range`:
+        // those pairs run in a release study only (`cargo test --release`).
+        let pool = if SLOW_IN_DEBUG && matches!(cmd.name[0], "climb" | "range") {
+            &AIRCRAFT[3..]
+        } else {
+            AIRCRAFT
+        };
         let file = if rocket {
             *rng.pick(ROCKETS)
         } else {
-            *rng.pick(AIRCRAFT)
+            *rng.pick(pool)
         };
         let src = work.join("aircraft").join(file);
         let mut text = std::fs::read_to_string(&src).unwrap();
@@ -835,7 +852,7 @@ fn random_mutations_of_vehicles_and_flags_hold_the_properties() {
     let cases = std::env::var("PROPERTY_CASES")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(400);
+        .unwrap_or(1000);
     study(seed, cases);
 }
 
@@ -849,6 +866,7 @@ fn random_mutations_large_study() {
 fn the_mutators_change_what_they_claim() {
     assert_eq!(number_spans("\"1.5 m\""), vec![(1, 4)]);
     assert_eq!(number_spans("[\"polars/naca0012_re1.0e6.txt\"]"), vec![]);
+    assert_eq!(number_spans("\"F-16 (NESC)\""), vec![]);
     assert_eq!(
         number_spans("{ mean = 1.0, sd = -0.03 }"),
         vec![(9, 12), (19, 24)]

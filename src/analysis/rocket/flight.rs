@@ -1956,7 +1956,7 @@ pub const MAX_HISTORY_ROWS: usize = 1_000_000;
 /// 600); a flight that needs more is stiff beyond what the model describes (a body spinning
 /// at thousands of radians per second after an absurd thrust, mass or inertia), and would
 /// otherwise run for hours.
-pub const MAX_FLIGHT_STEPS: usize = 1_000_000;
+pub const MAX_FLIGHT_STEPS: usize = 200_000;
 
 /// An integration failure, naming the quantity that became non-finite when one did.
 fn numerical_error(e: IntegrateError, diag: &Diagnostics, max_steps: usize) -> FlightError {
@@ -2255,7 +2255,7 @@ pub(crate) mod tests {
 
     /// Issue 17 item 5: the flight's step budget is a bound on its work, whatever the
     /// trajectory; past it the flight is a numerical failure naming the time. (The default,
-    /// 10⁶, stops a 6-DOF flight spinning after a 9e8 N motor; Bella Lui's nominal flight
+    /// 2·10⁵, stops a 6-DOF flight spinning after a 9e8 N motor; Bella Lui's nominal flight
     /// takes about 100 steps, so a budget of 20 must stop it on its way up.)
     #[test]
     fn the_step_budget_ends_the_flight_with_a_numerical_error() {

@@ -126,10 +126,12 @@ pub(crate) fn positive(
     unit: &'static str,
     what: &str,
 ) -> Res<f64> {
+    // A thousand times the largest usual value is no vehicle (a rocket of 1,270 km diameter
+    // made its flight so stiff it ran for minutes): refused, not warned about.
     bounded(
         v,
         x,
-        Bounds::exclusive((0.0, f64::INFINITY), warn, Show::Si(unit)),
+        Bounds::exclusive((0.0, 1e3 * warn.1), warn, Show::Si(unit)),
         what,
     )
 }
