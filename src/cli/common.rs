@@ -251,6 +251,21 @@ pub fn output_path_conflict(args: &[std::ffi::OsString]) -> Option<String> {
     None
 }
 
+/// Most rows of a sweep table (`--points`): a bound on the work known before it starts, the
+/// same as `climb`'s altitude table.
+pub const MAX_TABLE_POINTS: usize = 100_000;
+
+/// `--points`: in 2 … [`MAX_TABLE_POINTS`].
+pub fn table_points(v: usize) -> Result<usize, super::CliError> {
+    if (2..=MAX_TABLE_POINTS).contains(&v) {
+        Ok(v)
+    } else {
+        Err(super::CliError::input_msg(format!(
+            "--points {v}: give 2 … {MAX_TABLE_POINTS} speeds"
+        )))
+    }
+}
+
 #[cfg(test)]
 mod output_path_tests {
     use super::*;
@@ -286,20 +301,5 @@ mod output_path_tests {
             output_path_conflict(&args(&["turn", v, "-o", o, "--plot", p.to_str().unwrap()]))
                 .is_none()
         );
-    }
-}
-
-/// Most rows of a sweep table (`--points`): a bound on the work known before it starts, the
-/// same as `climb`'s altitude table.
-pub const MAX_TABLE_POINTS: usize = 100_000;
-
-/// `--points`: in 2 … [`MAX_TABLE_POINTS`].
-pub fn table_points(v: usize) -> Result<usize, super::CliError> {
-    if (2..=MAX_TABLE_POINTS).contains(&v) {
-        Ok(v)
-    } else {
-        Err(super::CliError::input_msg(format!(
-            "--points {v}: give 2 … {MAX_TABLE_POINTS} speeds"
-        )))
     }
 }
