@@ -20,6 +20,13 @@ use std::time::{Duration, Instant};
 
 /// Longest a single run may take (debug binary).
 const TIMEOUT: Duration = Duration::from_secs(20);
+/// [`TIMEOUT`], or `PROPERTY_TIMEOUT_S` seconds (to find the slowest cases).
+fn timeout() -> Duration {
+    std::env::var("PROPERTY_TIMEOUT_S")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .map_or(TIMEOUT, Duration::from_secs_f64)
+}
 /// The sentinel content of an `-o` file that exists before the run.
 const SENTINEL: &str = "sentinel: must survive a failed run\n";
 
@@ -732,10 +739,10 @@ fn run_case(case: &Case, work: &Path) -> Result<(), String> {
         if let Some(s) = child.try_wait().map_err(|e| e.to_string())? {
             break s;
         }
-        if start.elapsed() > TIMEOUT {
+        if start.elapsed() > timeout() {
             let _ = child.kill();
             let _ = child.wait();
-            return Err(format!("did not finish within {TIMEOUT:?}"));
+            return Err(format!("did not finish within {:?}", timeout()));
         }
         std::thread::sleep(Duration::from_millis(5));
     };

@@ -168,3 +168,28 @@ fn a_surface_span_of_a_kilometre_is_refused() {
         .stderr(contains("the span"))
         .stderr(contains("fin.toml:"));
 }
+
+/// Found by the property test: a tail flaring from 127 mm to 8.7 km (a mistyped unit) was
+/// accepted and made Calisto's flight too stiff to integrate (200,000 steps, exit 3 after
+/// seconds of work). It is refused at its file:line:col.
+#[test]
+fn a_tail_flaring_to_ten_body_diameters_is_refused() {
+    let dir = scratch();
+    let f = dir.path().join("aircraft/rockets/calisto.toml");
+    let text = std::fs::read_to_string(&f).unwrap();
+    assert!(text.contains("aft_diameter = \"87 mm\""));
+    let m = dir.path().join("aircraft/rockets/flare.toml");
+    std::fs::write(
+        &m,
+        text.replace("aft_diameter = \"87 mm\"", "aft_diameter = \"8.7e6 mm\""),
+    )
+    .unwrap();
+    bin()
+        .arg("rocket")
+        .arg(&m)
+        .timeout(std::time::Duration::from_secs(60))
+        .assert()
+        .code(2)
+        .stderr(contains("aft diameter"))
+        .stderr(contains("flare.toml:"));
+}

@@ -656,6 +656,16 @@ fn length_and_aft<'a>(t: &Table<'a>, fore_m: f64, what: &str) -> Res<(f64, Value
         "m",
         &format!("{what}'s aft diameter"),
     )?;
+    // A flare to ten times the diameter before it is no rocket body (a tail flaring from
+    // 127 mm to 8.7 km made the flight too stiff to integrate).
+    if aft >= 10.0 * fore_m {
+        return Err(dv
+            .error(
+                ErrorKind::Implausible,
+                format!("{what}'s aft diameter of {aft} m is ten times the {fore_m} m before it or more"),
+            )
+            .with_help("a flare widens the body by a fraction of its diameter; check the unit (mm or m)"));
+    }
     if aft == fore_m {
         return Err(dv
             .error(ErrorKind::Implausible, format!("{what} does not change the diameter"))
