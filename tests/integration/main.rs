@@ -10,6 +10,8 @@ mod orient;
 mod performance;
 mod plots;
 mod polars;
+mod property;
+mod reliability;
 mod report;
 mod rocket;
 mod rocket_6dof;

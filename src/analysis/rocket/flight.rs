@@ -101,6 +101,10 @@ pub struct Settings {
     /// None: the model's default ([`RocketModel::default_mode`]).
     pub mode: Option<FlightMode>,
     pub air: AirModel,
+    /// Most integrator steps of the flight ([`MAX_FLIGHT_STEPS`]).
+    pub max_steps: usize,
+    /// Most rows of the time history handed to the sink ([`MAX_HISTORY_ROWS`]).
+    pub max_history_rows: usize,
 }
 
 impl Default for Settings {
@@ -118,6 +122,8 @@ impl Default for Settings {
             output_dt_s: 0.01,
             mode: None,
             air: AirModel::Us1976,
+            max_steps: MAX_FLIGHT_STEPS,
+            max_history_rows: MAX_HISTORY_ROWS,
         }
     }
 }
@@ -1067,7 +1073,7 @@ pub fn fly(
     .map(|s| s.speed_of_sound_m_s)
     .unwrap_or(f64::NAN);
     let ideal = model.ideal_budget(p);
-    let tol = Tolerances {
+    let mut tol = Tolerances {
         rtol: settings.rtol,
         atol: settings.atol,
         ..Tolerances::default()
@@ -1152,8 +1158,21 @@ pub fn fly(
     let mut rail_exit_margin = None;
     let mut burnout_margin = None;
     let mut calls = 0usize;
+    // The time history holds at most MAX_HISTORY_ROWS rows: the flight stops short of the
+    // time the grid would pass it, and is refused there.
+    let rows_t = if sink.is_some() {
+        settings.max_history_rows as f64 * settings.output_dt_s
+    } else {
+        f64::INFINITY
+    };
 
     loop {
+        if run.t >= rows_t {
+            return Err(FlightError::Input(format!(
+                "the time history would have more than {} rows (reached at t = {:.3} s with a step of {} s): give a larger --dt",
+                settings.max_history_rows, run.t, settings.output_dt_s
+            )));
+        }
         calls += 1;
         if calls > MAX_CALLS {
             return Err(FlightError::Numerical(format!(
@@ -1298,7 +1317,7 @@ pub fn fly(
         let knot = motor
             .and_then(|(m, ti)| m.knots_s().iter().map(|k| k + ti).find(|&k| k > t0 + 1e-9))
             .unwrap_or(f64::INFINITY);
-        let t_stop = run.next_scheduled().min(knot).min(t_end);
+        let t_stop = run.next_scheduled().min(knot).min(t_end).min(rows_t);
         let output = if sink.is_some() {
             Output::Grid {
                 origin: 0.0,
@@ -1313,6 +1332,8 @@ pub fn fly(
                 s(&d.point(t0, &run.y, None));
             }
         }
+        // The whole flight shares one step budget (a bound known before the flight starts).
+        tol.max_steps = settings.max_steps.saturating_sub(stats.0 + stats.1).max(1);
         let result = if t_stop > t0 {
             let mut observer = |tt: f64, yy: &State| {
                 if let Some(s) = sink.as_mut() {
@@ -1332,7 +1353,7 @@ pub fn fly(
                 output,
                 &mut observer,
             )
-            .map_err(|e| numerical_error(e, &diag))?
+            .map_err(|e| numerical_error(e, &diag, settings.max_steps))?
         } else {
             // Scheduled items due now (a zero lag, a zero inflation time).
             crate::integrate::Solution {
@@ -1351,6 +1372,7 @@ pub fn fly(
             return Err(numerical_error(
                 IntegrateError::NonFinite { t: result.t },
                 &diag,
+                settings.max_steps,
             ));
         }
         for hit in &result.events {
@@ -1925,9 +1947,23 @@ fn max_alpha(
     best
 }
 
+/// Most rows of a time history (`-o`): 10⁶ rows are about 250 MB of CSV, 10⁴ s of flight at
+/// the default 0.01 s.
+pub const MAX_HISTORY_ROWS: usize = 1_000_000;
+
+/// Most integrator steps (accepted plus rejected) of one flight, all its segments together.
+/// A nominal flight takes a few hundred to a few thousand (Calisto's 6-DOF flight: about
+/// 600); a flight that needs more is stiff beyond what the model describes (a body spinning
+/// at thousands of radians per second after an absurd thrust, mass or inertia), and would
+/// otherwise run for hours.
+pub const MAX_FLIGHT_STEPS: usize = 200_000;
+
 /// An integration failure, naming the quantity that became non-finite when one did.
-fn numerical_error(e: IntegrateError, diag: &Diagnostics) -> FlightError {
+fn numerical_error(e: IntegrateError, diag: &Diagnostics, max_steps: usize) -> FlightError {
     match (e, diag.non_finite.get()) {
+        (IntegrateError::MaxSteps { t }, _) => FlightError::Numerical(format!(
+            "the integrator needed more than {max_steps} steps and stopped at t = {t:.6} s: the flight is too stiff to integrate (a body spinning or oscillating thousands of times a second); check the thrust, masses and inertias"
+        )),
         (IntegrateError::NonFinite { t }, Some((what, tq))) => FlightError::Numerical(format!(
             "the {what} became non-finite at t = {tq:.6} s (the integration stopped at t = {t:.6} s); check the motor, drag and dispersion values"
         )),
@@ -2215,6 +2251,56 @@ pub(crate) mod tests {
         // Against the measured flight: the verification cases bella_lui.* (src/verify).
         assert!(ap.altitude_m > 400.0 && ap.t_s > 9.0, "{ap:?}");
         assert!(ap.vertical_speed_m_s.abs() < 1e-6);
+    }
+
+    /// Issue 17 item 5: the flight's step budget is a bound on its work, whatever the
+    /// trajectory; past it the flight is a numerical failure naming the time. (The default,
+    /// 2·10⁵, stops a 6-DOF flight spinning after a 9e8 N motor; Bella Lui's nominal flight
+    /// takes about 100 steps, so a budget of 20 must stop it on its way up.)
+    #[test]
+    fn the_step_budget_ends_the_flight_with_a_numerical_error() {
+        let model = RocketModel::new(&bella_lui()).unwrap();
+        let s = Settings {
+            max_steps: 20,
+            ..Settings::default()
+        };
+        match fly(&model, &model.nominal, &s, None) {
+            Err(FlightError::Numerical(m)) => {
+                assert!(
+                    m.contains("more than 20 steps") && m.contains("t = "),
+                    "{m}"
+                )
+            }
+            other => panic!("{other:?}"),
+        }
+        // The default budget is far above a nominal flight.
+        assert!(fly(&model, &model.nominal, &Settings::default(), None).is_ok());
+    }
+
+    /// Issue 17 item 5: the time history stops at its row cap (`rocket --dt 1e-9 -o` wrote
+    /// 2 GB in 20 s): bad usage, exit 2, with the time it was reached; the sink got no more
+    /// than the cap's rows.
+    #[test]
+    fn the_time_history_row_cap_refuses_a_tiny_dt() {
+        let model = RocketModel::new(&bella_lui()).unwrap();
+        let s = Settings {
+            output_dt_s: 1e-6,
+            max_history_rows: 5000,
+            ..Settings::default()
+        };
+        let mut rows = 0usize;
+        let mut sink = |_p: &TrajectoryPoint| rows += 1;
+        match fly(&model, &model.nominal, &s, Some(&mut sink)) {
+            Err(FlightError::Input(m)) => {
+                assert!(
+                    m.contains("more than 5000 rows") && m.contains("--dt"),
+                    "{m}"
+                )
+            }
+            other => panic!("{other:?}"),
+        }
+        // Grid rows up to t = 5000·dt plus the rows at phase boundaries (a few).
+        assert!(rows <= 5000 + 10, "{rows}");
     }
 }
 
