@@ -498,7 +498,7 @@ pub fn parse_unit(unit: &str) -> Result<(f64, Dim), UnitError> {
 }
 
 /// Split `"12.5 kg*m^2"` into the number and the unit text.
-fn split_number(text: &str) -> Option<(f64, &str)> {
+pub fn split_number(text: &str) -> Option<(f64, &str)> {
     let t = text.trim();
     let b = t.as_bytes();
     let mut i = 0;

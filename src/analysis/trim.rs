@@ -34,6 +34,12 @@ use std::f64::consts::FRAC_PI_2;
 
 /// Convergence threshold on every residual (m/s² and rad/s²).
 pub const RESIDUAL_TOL: f64 = 1e-9;
+/// Steepest flight-path angle a trim is asked for (0.9 · 90° = 81°): beyond it the weight
+/// is almost along the path and the lift trim degenerates. The vehicle file and `--gamma`
+/// are held to the same bound.
+pub const MAX_GAMMA_RAD: f64 = FRAC_PI_2 * 0.9;
+/// Steepest bank of a level-turn trim, 85° (n ≈ 11.5): the file and `--bank` share it.
+pub const MAX_BANK_RAD: f64 = 85.0 * std::f64::consts::PI / 180.0;
 
 /// What kind of steady flight.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -221,62 +227,71 @@ pub struct Trimmer {
 
 const NAMES: [&str; 3] = ["elevator", "aileron", "rudder"];
 
-impl Trimmer {
-    pub fn new(ac: &Aircraft) -> Result<Trimmer, TrimError> {
-        let eom = Eom::new(ac).map_err(|e| TrimError::BadInput(e.to_string()))?;
-        let wide = 30f64.to_radians();
-        let mut limits = [[-wide, wide]; 3];
-        let mut present = [false; 3];
-        match &ac.aero {
-            AeroSpec::Derivatives(d) => {
-                limits = [
-                    d.elevator_limits_rad,
-                    d.aileron_limits_rad,
-                    d.rudder_limits_rad,
-                ];
-                present = [d.cm_de != 0.0 || d.cl_de != 0.0, true, true];
-            }
-            AeroSpec::Tables(t) => {
-                use crate::model::tables::binding::InputQuantity as Q;
-                limits = [
-                    t.elevator_limits_rad,
-                    t.aileron_limits_rad,
-                    t.rudder_limits_rad,
-                ];
-                present = [
-                    t.model.reads(Q::Elevator),
-                    t.model.reads(Q::Aileron),
-                    t.model.reads(Q::Rudder),
-                ];
-            }
-            AeroSpec::Surfaces(s) => {
-                let mut first = [true; 3];
-                for surf in &s.surfaces {
-                    for c in &surf.controls {
-                        let i = match c.kind {
-                            ControlKind::Elevator => 0,
-                            ControlKind::Aileron => 1,
-                            ControlKind::Rudder => 2,
-                            ControlKind::Flap => continue,
-                        };
-                        present[i] = true;
-                        if first[i] {
-                            limits[i] = c.limits_rad;
-                            first[i] = false;
-                        } else {
-                            // Several surfaces carry the control: the tighter limits bind.
-                            limits[i][0] = limits[i][0].max(c.limits_rad[0]);
-                            limits[i][1] = limits[i][1].min(c.limits_rad[1]);
-                        }
+/// The [min, max] deflection (rad) of the elevator, aileron and rudder of `ac`, and which
+/// of them exist: the file's limits (several surfaces carrying one control: the tighter
+/// bind), ±30° where the file gives none. The trim and every command that takes a
+/// deflection from a flag or a control file hold it to these.
+pub fn control_limits(ac: &Aircraft) -> ([[f64; 2]; 3], [bool; 3]) {
+    let wide = 30f64.to_radians();
+    let mut limits = [[-wide, wide]; 3];
+    let mut present = [false; 3];
+    match &ac.aero {
+        AeroSpec::Derivatives(d) => {
+            limits = [
+                d.elevator_limits_rad,
+                d.aileron_limits_rad,
+                d.rudder_limits_rad,
+            ];
+            present = [d.cm_de != 0.0 || d.cl_de != 0.0, true, true];
+        }
+        AeroSpec::Tables(t) => {
+            use crate::model::tables::binding::InputQuantity as Q;
+            limits = [
+                t.elevator_limits_rad,
+                t.aileron_limits_rad,
+                t.rudder_limits_rad,
+            ];
+            present = [
+                t.model.reads(Q::Elevator),
+                t.model.reads(Q::Aileron),
+                t.model.reads(Q::Rudder),
+            ];
+        }
+        AeroSpec::Surfaces(s) => {
+            let mut first = [true; 3];
+            for surf in &s.surfaces {
+                for c in &surf.controls {
+                    let i = match c.kind {
+                        ControlKind::Elevator => 0,
+                        ControlKind::Aileron => 1,
+                        ControlKind::Rudder => 2,
+                        ControlKind::Flap => continue,
+                    };
+                    present[i] = true;
+                    if first[i] {
+                        limits[i] = c.limits_rad;
+                        first[i] = false;
+                    } else {
+                        // Several surfaces carry the control: the tighter limits bind.
+                        limits[i][0] = limits[i][0].max(c.limits_rad[0]);
+                        limits[i][1] = limits[i][1].min(c.limits_rad[1]);
                     }
                 }
             }
         }
-        for l in &mut limits {
-            if l[0].is_nan() || l[1].is_nan() || l[0] >= l[1] {
-                *l = [-wide, wide];
-            }
+    }
+    for l in &mut limits {
+        if l[0].is_nan() || l[1].is_nan() || l[0] >= l[1] {
+            *l = [-wide, wide];
         }
+    }
+    (limits, present)
+}
+
+impl Trimmer {
+    pub fn new(ac: &Aircraft) -> Result<Trimmer, TrimError> {
+        let eom = Eom::new(ac).map_err(|e| TrimError::BadInput(e.to_string()))?;
+        let (limits, present) = control_limits(ac);
         let has_engine = !matches!(ac.propulsion.kind, EngineKind::None);
         Ok(Trimmer {
             eom,
@@ -987,22 +1002,14 @@ fn validate(cond: &TrimCondition) -> Result<(), TrimError> {
         return bad("altitude and temperature offset must be finite".into());
     }
     match cond.request {
-        TrimRequest::Climb { gamma_rad }
-            if gamma_rad.is_nan() || gamma_rad.abs() >= FRAC_PI_2 * 0.9 =>
-        {
-            bad(format!(
-                "flight-path angle {} deg must be within ±81 deg",
-                gamma_rad.to_degrees()
-            ))
-        }
-        TrimRequest::Turn { bank_rad }
-            if bank_rad.is_nan() || bank_rad.abs() >= 85f64.to_radians() =>
-        {
-            bad(format!(
-                "bank angle {} deg must be within ±85 deg",
-                bank_rad.to_degrees()
-            ))
-        }
+        TrimRequest::Climb { gamma_rad } if !(gamma_rad.abs() < MAX_GAMMA_RAD) => bad(format!(
+            "flight-path angle {} deg must be within ±81 deg",
+            crate::report::table::num(gamma_rad.to_degrees(), 6)
+        )),
+        TrimRequest::Turn { bank_rad } if !(bank_rad.abs() < MAX_BANK_RAD) => bad(format!(
+            "bank angle {} deg must be within ±85 deg",
+            crate::report::table::num(bank_rad.to_degrees(), 6)
+        )),
         TrimRequest::PullUp { load_factor } if !(load_factor.is_finite() && load_factor > 0.0) => {
             bad(format!("load factor {load_factor} must be positive"))
         }

@@ -35,7 +35,8 @@ pub struct Args {
     /// Altitude step of a sweep (> 0).
     #[arg(long, allow_hyphen_values = true, requires = "from")]
     pub step: Option<String>,
-    /// ISA temperature offset dT, e.g. "10 K" or "-15 degC" (a difference); bare numbers are K.
+    /// ISA temperature offset dT (a difference, within ±80 K as in the vehicle file), e.g.
+    /// "10 K" or "-15 K"; bare numbers are K. degC and degF are refused: absolute scales.
     #[arg(long = "temperature-offset", allow_hyphen_values = true)]
     pub temperature_offset: Option<String>,
     /// Altitudes are geometric (height above sea level) instead of geopotential.
@@ -52,8 +53,11 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<Outcome, CliError> {
     let d_t = match &args.temperature_offset {
-        Some(s) => parse_temperature_difference(s)
-            .map_err(|e| CliError::input_msg(format!("--temperature-offset: {e}")))?,
+        Some(s) => super::common::checked_flag(
+            "temperature-offset",
+            s,
+            crate::input::vehicle::Checked::TemperatureOffset,
+        )?,
         None => 0.0,
     };
     let report = atmosphere_table(&altitudes(&args)?, d_t, args.geometric)
@@ -143,19 +147,6 @@ fn figure(rows: &[AtmosphereRow], d_t: f64, geometric: bool) -> Result<Figure, C
     .push(panel("T (K)", &t, |s| s.temperature_k, false).y_label(y_label))
     .push(panel("p (Pa)", &p, |s| s.pressure_pa, true))
     .push(panel("ρ (kg/m³)", &rho, |s| s.density_kg_m3, true)))
-}
-
-/// A temperature *difference*: "10 K", "-15 degC" (= −15 K), "18 degF" (= 10 K); bare = K.
-fn parse_temperature_difference(text: &str) -> Result<f64, crate::units::UnitError> {
-    let t = text.trim();
-    let t = if let Some(n) = t.strip_suffix("degC") {
-        format!("{n}K")
-    } else if let Some(n) = t.strip_suffix("degF") {
-        format!("{n}degR")
-    } else {
-        t.to_string()
-    };
-    parse_expect(&t, Dim::TEMPERATURE)
 }
 
 fn parse_altitude(flag: &str, text: &str) -> Result<f64, CliError> {
@@ -281,11 +272,22 @@ mod tests {
     }
 
     #[test]
-    fn temperature_differences() {
-        assert_eq!(parse_temperature_difference("10 K").unwrap(), 10.0);
-        assert_eq!(parse_temperature_difference("-15 degC").unwrap(), -15.0);
-        assert!((parse_temperature_difference("18 degF").unwrap() - 10.0).abs() < 1e-12);
-        assert_eq!(parse_temperature_difference("5").unwrap(), 5.0);
-        assert!(parse_temperature_difference("5 m").is_err());
+    fn temperature_offsets_follow_the_vehicle_file() {
+        use crate::input::vehicle::Checked;
+        let t = |s: &str| Checked::TemperatureOffset.parse(s).map(|(x, _)| x);
+        assert_eq!(t("10 K").unwrap(), 10.0);
+        assert_eq!(t("-15 K").unwrap(), -15.0);
+        assert!((t("18 degR").unwrap() - 10.0).abs() < 1e-12);
+        assert_eq!(t("5").unwrap(), 5.0);
+        assert!(t("5 m").is_err());
+        // absolute scales and offsets beyond the file's ±80 K are refused
+        assert!(t("-15 degC").unwrap_err().message.contains("absolute"));
+        assert!(t("18 degF").is_err());
+        assert!(t("1000 K").unwrap_err().message.contains("≤ 80 K"));
+        assert!(Checked::TemperatureOffset
+            .parse("50 K")
+            .unwrap()
+            .1
+            .is_some());
     }
 }

@@ -26,7 +26,11 @@ pub struct Args {
     #[arg(long = "to-altitude", allow_hyphen_values = true)]
     pub to_altitude: Option<String>,
     /// Altitude step of the table against altitude (-o), e.g. "500 m".
-    #[arg(long = "altitude-step", default_value = "1000 m")]
+    #[arg(
+        long = "altitude-step",
+        default_value = "1000 m",
+        allow_hyphen_values = true
+    )]
     pub altitude_step: String,
     /// Write the rate of climb against airspeed at every table altitude to FILE.csv
     /// (altitude_m, airspeed_m_s, rate_of_climb_m_s, ...; V_y and V_x marked).
@@ -43,6 +47,13 @@ const MAX_PLOT_CURVES: usize = 7;
 
 pub fn run(args: Args) -> Result<Outcome, CliError> {
     let s = setup(&args.vehicle, &args.condition, &args.polar)?;
+    if s.airspeed_from_flag {
+        return Err(CliError::input_msg(
+            "climb finds the best-rate and best-angle speeds itself at every altitude: \
+             --airspeed, --eas and --mach are not used (see `trim --climb-rate` for a climb \
+             at a given speed)",
+        ));
+    }
     warn(&s);
     let model = s.model();
     model.require_engine("climb").map_err(perf_error)?;

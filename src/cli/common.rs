@@ -106,22 +106,40 @@ pub fn write_plot(
     })
 }
 
-/// The condition flags shared by every aircraft command. Values use the same unit syntax as
-/// the vehicle file (`--airspeed "120 kt"`); each overrides `[condition]`.
+/// The condition flags shared by every aircraft command: where the aircraft flies and
+/// how heavy it is. Values use the same unit syntax and bounds as the vehicle file
+/// (`--airspeed "120 kt"`); each overrides `[condition]` or `[mass]`. The manoeuvre
+/// (`--gamma`, `--bank`, `--load-factor`) is a separate group, flattened only by the
+/// commands that fly one.
 #[derive(ClapArgs, Debug, Clone, Default)]
 pub struct ConditionArgs {
     /// ISA geopotential altitude, e.g. "3000 m" or "10000 ft".
     #[arg(long, allow_hyphen_values = true)]
     pub altitude: Option<String>,
     /// True airspeed, e.g. "60 m/s" or "116 kt".
-    #[arg(long, conflicts_with_all = ["eas", "mach"])]
+    #[arg(long, allow_hyphen_values = true, conflicts_with_all = ["eas", "mach"])]
     pub airspeed: Option<String>,
     /// Equivalent airspeed.
-    #[arg(long, conflicts_with = "mach")]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "mach")]
     pub eas: Option<String>,
     /// Mach number.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub mach: Option<f64>,
+    /// Mass, e.g. "1000 kg".
+    #[arg(long, allow_hyphen_values = true)]
+    pub mass: Option<String>,
+    /// CG x position (geometry frame, aft of the datum), e.g. "2.3 m" or "-0.2 m"; or a
+    /// fraction of the main wing's MAC such as "25 %MAC".
+    #[arg(long, allow_hyphen_values = true)]
+    pub cg: Option<String>,
+    /// ISA temperature offset (a difference, in K), e.g. "10 K".
+    #[arg(long = "temperature-offset", allow_hyphen_values = true)]
+    pub temperature_offset: Option<String>,
+}
+
+/// The manoeuvre flags of `trim` and `modes`: climb, level turn, pull-up.
+#[derive(ClapArgs, Debug, Clone, Default)]
+pub struct ManoeuvreArgs {
     /// Flight-path angle, e.g. "3 deg".
     #[arg(long, allow_hyphen_values = true)]
     pub gamma: Option<String>,
@@ -131,14 +149,226 @@ pub struct ConditionArgs {
     /// Load factor n = L/W, g.
     #[arg(long = "load-factor", allow_hyphen_values = true)]
     pub load_factor: Option<f64>,
-    /// Mass, e.g. "1000 kg".
-    #[arg(long)]
-    pub mass: Option<String>,
-    /// CG x position (geometry frame, aft of the datum), e.g. "2.3 m"; or a fraction of the
-    /// MAC such as "25 %MAC".
-    #[arg(long)]
-    pub cg: Option<String>,
-    /// ISA temperature offset, e.g. "10 K".
-    #[arg(long = "temperature-offset", allow_hyphen_values = true)]
-    pub temperature_offset: Option<String>,
+}
+
+/// A condition or mass flag (`--altitude`, `--airspeed`, `--eas`, `--bank`, `--gamma`,
+/// `--temperature-offset`, `--mass`): the file's units and bounds for the same quantity
+/// (`crate::input::vehicle::Checked`), exit 2 outside them, a warning on stderr where the
+/// file would warn.
+pub fn checked_flag(
+    flag: &str,
+    text: &str,
+    q: crate::input::vehicle::Checked,
+) -> Result<f64, super::CliError> {
+    let (x, warning) = q.parse(text).map_err(|e| flag_error(flag, text, e))?;
+    if let Some(w) = warning {
+        eprintln!("warning: --{flag} \"{text}\": {w}");
+    }
+    Ok(x)
+}
+
+/// `--mach`: a number, checked like the file's `mach`.
+pub fn checked_mach(m: f64) -> Result<f64, super::CliError> {
+    let q = crate::input::vehicle::Checked::Mach;
+    let text = crate::report::table::num(m, 6);
+    if let Some(w) = q.check(m).map_err(|e| flag_error("mach", &text, e))? {
+        eprintln!("warning: --mach {text}: {w}");
+    }
+    Ok(m)
+}
+
+fn flag_error(flag: &str, text: &str, e: crate::input::vehicle::OutOfBounds) -> super::CliError {
+    super::CliError::input_msg(format!(
+        "--{flag} \"{text}\": {}\n  help: {}",
+        e.message, e.help
+    ))
+}
+
+/// Leading-edge x (geometry frame) and length of the mean aerodynamic chord of the main
+/// wing (the largest surface with role `wing`), for CG positions in `%MAC`. `None` for a
+/// model without wing geometry.
+pub fn wing_mac(ac: &crate::model::Aircraft) -> Option<(f64, f64)> {
+    use crate::model::{AeroModel, SurfaceRole};
+    let AeroModel::Surfaces(s) = &ac.aero else {
+        return None;
+    };
+    s.surfaces
+        .iter()
+        .filter(|x| x.role == SurfaceRole::Wing)
+        .map(crate::model::planform::planform)
+        .max_by(|a, b| a.area_m2.total_cmp(&b.area_m2))
+        .map(|p| (p.mac_le_geom_m.x, p.mac_m))
+}
+
+/// A CG x position as `--cg` and `--sweep-cg` take it: a length (`"2.3 m"`, `"-0.2 m"`;
+/// a bare number is metres) or a fraction of the main wing's MAC (`"25 %MAC"`). NaN and
+/// infinity are refused here, before any analysis.
+pub fn parse_cg_x(
+    flag: &str,
+    text: &str,
+    ac: &crate::model::Aircraft,
+) -> Result<f64, super::CliError> {
+    let bad = |why: String| super::CliError::input_msg(format!("--{flag} \"{text}\": {why}"));
+    let t = text.trim();
+    let pct = ["%MAC", "% MAC", "%mac", "% mac"]
+        .iter()
+        .find_map(|s| t.strip_suffix(s));
+    let x = match pct {
+        Some(n) => {
+            let f: f64 = n
+                .trim()
+                .parse()
+                .map_err(|_| bad("expected a number before %MAC, e.g. \"25 %MAC\"".into()))?;
+            if !f.is_finite() {
+                return Err(bad("the MAC fraction must be a finite number".into()));
+            }
+            let (le, mac) = wing_mac(ac).ok_or_else(|| {
+                bad("%MAC needs a wing surface (model = \"surfaces\"); give the CG as a length, e.g. \"2.3 m\"".into())
+            })?;
+            le + f / 100.0 * mac
+        }
+        None => crate::units::parse_expect(t, crate::units::Dim::LENGTH)
+            .map_err(|e| bad(e.to_string()))?,
+    };
+    if !x.is_finite() {
+        return Err(bad("the CG position must be finite".into()));
+    }
+    Ok(x)
+}
+
+/// Where and how heavy the aircraft flies: [`ConditionArgs`] over the file's
+/// `[condition]` and `[mass]`, every flag checked like the file's key.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Point {
+    pub altitude_m: f64,
+    pub temperature_offset_k: f64,
+    /// True airspeed, m/s (from `--airspeed`, `--eas` or `--mach` at this altitude).
+    pub airspeed_m_s: f64,
+    /// The airspeed came from a flag.
+    pub airspeed_from_flag: bool,
+    pub mass_kg: f64,
+    /// CG x, geometry frame (the file's unless `--cg`).
+    pub cg_x_m: f64,
+}
+
+/// Resolve the condition flags against the aircraft (one rule for every command).
+pub fn resolve_point(
+    c: &ConditionArgs,
+    ac: &crate::model::Aircraft,
+) -> Result<Point, super::CliError> {
+    use crate::input::vehicle::Checked;
+    use crate::model::AirspeedSpec;
+    let opt =
+        |flag: &str, t: &Option<String>, q: Checked| -> Result<Option<f64>, super::CliError> {
+            t.as_deref().map(|t| checked_flag(flag, t, q)).transpose()
+        };
+    let altitude_m =
+        opt("altitude", &c.altitude, Checked::Altitude)?.unwrap_or(ac.condition.altitude_m);
+    let temperature_offset_k = opt(
+        "temperature-offset",
+        &c.temperature_offset,
+        Checked::TemperatureOffset,
+    )?
+    .unwrap_or(ac.condition.temperature_offset_k);
+    let spec = if let Some(v) = opt("airspeed", &c.airspeed, Checked::TrueAirspeed)? {
+        Some(AirspeedSpec::Tas(v))
+    } else if let Some(v) = opt("eas", &c.eas, Checked::EquivalentAirspeed)? {
+        Some(AirspeedSpec::Eas(v))
+    } else {
+        c.mach
+            .map(checked_mach)
+            .transpose()?
+            .map(AirspeedSpec::Mach)
+    };
+    let atm = crate::physics::atmosphere::us1976(altitude_m, temperature_offset_k)
+        .map_err(|e| super::CliError::input_msg(format!("altitude {altitude_m} m: {e}")))?;
+    let airspeed_m_s = match spec.unwrap_or(ac.condition.airspeed) {
+        AirspeedSpec::Tas(v) => v,
+        AirspeedSpec::Eas(v) => {
+            v * (crate::physics::atmosphere::RHO0_KG_M3 / atm.density_kg_m3).sqrt()
+        }
+        AirspeedSpec::Mach(m) => m * atm.speed_of_sound_m_s,
+    };
+    let mass_kg = opt("mass", &c.mass, Checked::Mass)?.unwrap_or(ac.mass.mass_kg);
+    let cg_x_m = match &c.cg {
+        Some(t) => parse_cg_x("cg", t, ac)?,
+        None => ac.mass.cg_geom_m.x,
+    };
+    Ok(Point {
+        altitude_m,
+        temperature_offset_k,
+        airspeed_m_s,
+        airspeed_from_flag: spec.is_some(),
+        mass_kg,
+        cg_x_m,
+    })
+}
+
+/// Split a sweep `FROM:TO:STEP` into its three parts, refusing a sweep whose parts carry
+/// different units (`"80 kt:160 kt:5 m/s"`, `"40:80 kt:5"`): one unit for the three, or
+/// none. `example` is shown in the message.
+pub fn sweep_parts<'a>(
+    flag: &str,
+    text: &'a str,
+    example: &str,
+) -> Result<[&'a str; 3], super::CliError> {
+    let parts: Vec<&str> = text.split(':').map(str::trim).collect();
+    let [a, b, c] = parts[..] else {
+        return Err(super::CliError::input_msg(format!(
+            "--{flag} \"{text}\": expected FROM:TO:STEP, e.g. \"{example}\""
+        )));
+    };
+    let unit = |p: &str| {
+        crate::units::split_number(p)
+            .map(|(_, u)| u.replace(' ', ""))
+            .unwrap_or_default()
+    };
+    let units = [unit(a), unit(b), unit(c)];
+    if units[0] != units[1] || units[0] != units[2] {
+        return Err(super::CliError::input_msg(format!(
+            "--{flag} \"{text}\": FROM, TO and STEP have different units ({}): give the three \
+             in one unit, e.g. \"{example}\"",
+            units
+                .iter()
+                .map(|u| if u.is_empty() { "none" } else { u.as_str() })
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    Ok([a, b, c])
+}
+
+/// Hold commanded deflections (from flags or a control file) to the vehicle's limits
+/// (`crate::analysis::trim::control_limits`, the trim's): exit 2 for one beyond its stop
+/// or for a non-zero deflection of a control the vehicle does not have. `what` names the
+/// source in the message (`"--elevator"`, `"controls.csv:3"`).
+pub fn check_deflections(
+    ac: &crate::model::Aircraft,
+    deflections_rad: [f64; 3],
+    what: &str,
+) -> Result<(), super::CliError> {
+    let (limits, present) = crate::analysis::trim::control_limits(ac);
+    let deg = |x: f64| crate::report::table::num(x.to_degrees(), 6);
+    for (i, name) in ["elevator", "aileron", "rudder"].iter().enumerate() {
+        let x = deflections_rad[i];
+        let [lo, hi] = limits[i];
+        if !present[i] && x != 0.0 {
+            return Err(super::CliError::input_msg(format!(
+                "{what}: {name} {} deg, but the vehicle has no {name} (no control acts on it)",
+                deg(x)
+            )));
+        }
+        // A rounding margin: a deflection given at its limit in degrees is at the limit.
+        let slack = 1e-9 * (hi - lo);
+        if present[i] && !(x >= lo - slack && x <= hi + slack) {
+            return Err(super::CliError::input_msg(format!(
+                "{what}: {name} {} deg is beyond its limits {} … {} deg\n  help: give a \
+                 deflection within the vehicle file's limits",
+                deg(x),
+                deg(lo),
+                deg(hi)
+            )));
+        }
+    }
+    Ok(())
 }

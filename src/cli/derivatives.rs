@@ -21,7 +21,7 @@ pub struct Args {
     /// Vehicle file (TOML).
     pub vehicle: PathBuf,
     /// True airspeed, e.g. "60 m/s" (default: [condition]).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub airspeed: Option<String>,
     /// ISA geopotential altitude, e.g. "3000 m" (default: [condition]).
     #[arg(long, allow_hyphen_values = true)]
@@ -67,6 +67,85 @@ fn angle(flag: &str, t: &Option<String>) -> Result<f64, CliError> {
     }
 }
 
+/// The aerodynamic model and the point of the table: the flags over `[condition]`, and the
+/// level trim's α and elevator unless `--alpha` is given.
+fn resolve_point(args: &Args, ac: &crate::model::Aircraft) -> Result<(AeroModel, Point), CliError> {
+    let airspeed_m_s = match &args.airspeed {
+        Some(t) => super::common::checked_flag(
+            "airspeed",
+            t,
+            crate::input::vehicle::Checked::TrueAirspeed,
+        )?,
+        None => match ac.condition.airspeed {
+            AirspeedSpec::Tas(v) => v,
+            _ => {
+                return Err(CliError::input_msg(
+                    "[condition] gives an EAS or Mach: give the true airspeed with --airspeed",
+                ))
+            }
+        },
+    };
+    if !(airspeed_m_s > 0.0 && airspeed_m_s.is_finite()) {
+        return Err(CliError::input_msg(format!(
+            "--airspeed: {airspeed_m_s} m/s must be positive"
+        )));
+    }
+    let altitude_m = match &args.altitude {
+        Some(t) => {
+            super::common::checked_flag("altitude", t, crate::input::vehicle::Checked::Altitude)?
+        }
+        None => ac.condition.altitude_m,
+    };
+    let mut controls = Controls {
+        aileron_rad: angle("aileron", &args.aileron)?,
+        rudder_rad: angle("rudder", &args.rudder)?,
+        ..Default::default()
+    };
+    let beta_rad = angle("beta", &args.beta)?;
+    let alpha_rad = match &args.alpha {
+        Some(_) => {
+            controls.elevator_rad = angle("elevator", &args.elevator)?;
+            angle("alpha", &args.alpha)?
+        }
+        None => {
+            let tr = Trimmer::new(ac).map_err(|e| CliError::input_msg(format!("{e}")))?;
+            let cond = TrimCondition {
+                request: TrimRequest::Level,
+                airspeed_m_s,
+                altitude_m,
+                temperature_offset_k: ac.condition.temperature_offset_k,
+            };
+            let res = tr.trim(&cond, None).map_err(|e| {
+                CliError::infeasible(format!(
+                    "level trim at {airspeed_m_s} m/s failed ({e}); give the point with --alpha"
+                ))
+            })?;
+            controls.elevator_rad = res.controls.elevator_rad;
+            controls.throttle = res.controls.throttle;
+            res.alpha_rad
+        }
+    };
+    super::common::check_deflections(
+        ac,
+        [
+            controls.elevator_rad,
+            controls.aileron_rad,
+            controls.rudder_rad,
+        ],
+        "--elevator/--aileron/--rudder",
+    )?;
+    let model = AeroModel::new(ac).map_err(|e| CliError::input_msg(format!("{e}")))?;
+    let point = Point {
+        airspeed_m_s,
+        altitude_m,
+        temperature_offset_k: ac.condition.temperature_offset_k,
+        alpha_rad,
+        beta_rad,
+        controls,
+    };
+    Ok((model, point))
+}
+
 pub fn run(args: Args) -> Result<Outcome, CliError> {
     if args.format == Format::Csv {
         return Err(CliError::input_msg(
@@ -92,66 +171,7 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     for w in &ac.warnings {
         eprintln!("warning: {}: {}", w.location, w.message);
     }
-    let airspeed_m_s = match &args.airspeed {
-        Some(t) => parse_expect(t, Dim::VELOCITY)
-            .map_err(|e| CliError::input_msg(format!("--airspeed \"{t}\": {e}")))?,
-        None => match ac.condition.airspeed {
-            AirspeedSpec::Tas(v) => v,
-            _ => {
-                return Err(CliError::input_msg(
-                    "[condition] gives an EAS or Mach: give the true airspeed with --airspeed",
-                ))
-            }
-        },
-    };
-    if !(airspeed_m_s > 0.0 && airspeed_m_s.is_finite()) {
-        return Err(CliError::input_msg(format!(
-            "--airspeed: {airspeed_m_s} m/s must be positive"
-        )));
-    }
-    let altitude_m = match &args.altitude {
-        Some(t) => parse_expect(t, Dim::LENGTH)
-            .map_err(|e| CliError::input_msg(format!("--altitude \"{t}\": {e}")))?,
-        None => ac.condition.altitude_m,
-    };
-    let mut controls = Controls {
-        aileron_rad: angle("aileron", &args.aileron)?,
-        rudder_rad: angle("rudder", &args.rudder)?,
-        ..Default::default()
-    };
-    let beta_rad = angle("beta", &args.beta)?;
-    let alpha_rad = match &args.alpha {
-        Some(_) => {
-            controls.elevator_rad = angle("elevator", &args.elevator)?;
-            angle("alpha", &args.alpha)?
-        }
-        None => {
-            let tr = Trimmer::new(&ac).map_err(|e| CliError::input_msg(format!("{e}")))?;
-            let cond = TrimCondition {
-                request: TrimRequest::Level,
-                airspeed_m_s,
-                altitude_m,
-                temperature_offset_k: ac.condition.temperature_offset_k,
-            };
-            let res = tr.trim(&cond, None).map_err(|e| {
-                CliError::infeasible(format!(
-                    "level trim at {airspeed_m_s} m/s failed ({e}); give the point with --alpha"
-                ))
-            })?;
-            controls.elevator_rad = res.controls.elevator_rad;
-            controls.throttle = res.controls.throttle;
-            res.alpha_rad
-        }
-    };
-    let model = AeroModel::new(&ac).map_err(|e| CliError::input_msg(format!("{e}")))?;
-    let point = Point {
-        airspeed_m_s,
-        altitude_m,
-        temperature_offset_k: ac.condition.temperature_offset_k,
-        alpha_rad,
-        beta_rad,
-        controls,
-    };
+    let (model, point) = resolve_point(&args, &ac)?;
     let rep = derivatives::derivatives(&ac, &model, &point)
         .map_err(|e| CliError::numerical(format!("derivatives: {e}")))?;
     if let Some(path) = &args.export {

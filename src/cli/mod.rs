@@ -139,6 +139,10 @@ pub fn main() -> ExitCode {
         Ok(c) => c,
         Err(e) => {
             // clap prints help/version to stdout with exit 0, usage errors to stderr with 2.
+            if e.kind() == clap::error::ErrorKind::UnknownArgument {
+                eprint!("{}", without_dash_tip(&e.render().to_string()));
+                return ExitCode::from(2);
+            }
             let _ = e.print();
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
@@ -152,6 +156,28 @@ pub fn main() -> ExitCode {
             ExitCode::from(e.code)
         }
     }
+}
+
+/// clap's message for a flag the command does not have, without its tip "to pass '--bank'
+/// as a value, use '-- --bank'": the flag is not a value here but a flag of another
+/// command (or a value such as "-0.2 m" that the flag before it would not take).
+fn without_dash_tip(message: &str) -> String {
+    let mut out = String::new();
+    let mut skip_blank = false;
+    for line in message.lines() {
+        if line.trim_start().starts_with("tip: to pass '") {
+            skip_blank = true;
+            continue;
+        }
+        if skip_blank && line.trim().is_empty() {
+            skip_blank = false;
+            continue;
+        }
+        skip_blank = false;
+        out.push_str(line);
+        out.push('\n');
+    }
+    out
 }
 
 /// Dispatch one command.

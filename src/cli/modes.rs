@@ -1,7 +1,10 @@
 //! `flightmech modes`: trim, linearise, eigen-analysis, named modes, flying qualities,
 //! state-space export, responses and the CG sweep.
 
-use super::common::{write_plot, ConditionArgs, Format, OutputArgs, PlotArgs};
+use super::common::{
+    checked_flag, parse_cg_x, resolve_point, sweep_parts, wing_mac, write_plot, ConditionArgs,
+    Format, ManoeuvreArgs, OutputArgs, PlotArgs,
+};
 use super::{CliError, Outcome};
 use crate::analysis::modes::approximations::{self, Approximation};
 use crate::analysis::modes::export;
@@ -57,6 +60,8 @@ pub struct Args {
     #[command(flatten)]
     pub condition: ConditionArgs,
     #[command(flatten)]
+    pub manoeuvre: ManoeuvreArgs,
+    #[command(flatten)]
     pub output: OutputArgs,
     /// Also list the roots of the full 12-state model (height, heading, position modes).
     #[arg(long)]
@@ -68,10 +73,10 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = FormArg::Velocity)]
     pub form: FormArg,
     /// MIL-F-8785C aircraft class: 1–4 or I–IV (default: the vehicle's `[flying_qualities]`).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub class: Option<String>,
     /// MIL-F-8785C flight-phase category: A, B or C.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub category: Option<String>,
     /// Exit 1 when any mode misses this flying-qualities level.
     #[arg(long, value_enum)]
@@ -83,23 +88,47 @@ pub struct Args {
     #[arg(long, value_enum)]
     pub response: Option<ResponseArg>,
     /// Response duration, e.g. "10 s".
-    #[arg(long, default_value = "10 s", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        default_value = "10 s",
+        allow_hyphen_values = true,
+        requires = "response"
+    )]
     pub duration: String,
     /// Input amplitude, e.g. "1 deg".
-    #[arg(long, default_value = "1 deg", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        default_value = "1 deg",
+        allow_hyphen_values = true,
+        requires = "response"
+    )]
     pub amplitude: String,
     /// Pulse width / doublet half-width, e.g. "1 s".
-    #[arg(long, default_value = "1 s")]
+    #[arg(
+        long,
+        default_value = "1 s",
+        allow_hyphen_values = true,
+        requires = "response"
+    )]
     pub width: String,
     /// Output interval of the response, e.g. "0.01 s".
-    #[arg(long, default_value = "0.01 s")]
+    #[arg(
+        long,
+        default_value = "0.01 s",
+        allow_hyphen_values = true,
+        requires = "response"
+    )]
     pub dt: String,
     /// Add the same input flown through the nonlinear 6-DOF model, for comparison.
     #[arg(long, requires = "response")]
     pub nonlinear: bool,
     /// CG sweep FROM:TO:STEP (x, geometry frame, e.g. "2.2:2.6:0.0004" in m, or with units
     /// "2.2 m:2.6 m:0.4 mm"); CSV of the tracked modes to -o.
-    #[arg(long = "sweep-cg", value_name = "FROM:TO:STEP")]
+    #[arg(
+        long = "sweep-cg",
+        value_name = "FROM:TO:STEP",
+        allow_hyphen_values = true
+    )]
     pub sweep_cg: Option<String>,
     /// The roots in the s-plane (with --sweep-cg: the root locus); with --response the
     /// histories go to FILE_response.svg beside it (docs/modes.md, "Plots").
@@ -202,6 +231,12 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
         }),
         None => None,
     };
+    if response_spec.is_none() && args.sweep_cg.is_none() && args.output.output.is_some() {
+        return Err(CliError::input_msg(
+            "-o writes the CSV of --response or --sweep-cg; the modes themselves print on \
+             stdout (--format json or csv)",
+        ));
+    }
     if (response_spec.is_some() || args.sweep_cg.is_some()) && args.output.output.is_none() {
         return Err(CliError::input_msg(
             "--response and --sweep-cg write a CSV: give -o FILE.csv",
@@ -214,11 +249,11 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     }
 
     if let Some(sweep) = &args.sweep_cg {
-        let (ac, cond) = resolve_condition(&ac, &args.condition)?;
+        let (ac, cond) = resolve_condition(&ac, &args.condition, &args.manoeuvre)?;
         return run_sweep(&args, &ac, &cond, sweep, &opts);
     }
 
-    let (ac, cond) = resolve_condition(&ac, &args.condition)?;
+    let (ac, cond) = resolve_condition(&ac, &args.condition, &args.manoeuvre)?;
     let mut pl = TrimmedPlant::new(&ac, &cond).map_err(trim_err)?;
     let body = crate::analysis::modes::linearise::linearise(&mut pl, &StepSizes::default())
         .map_err(modes_err)?;
@@ -666,98 +701,32 @@ fn trim_err(e: TrimError) -> CliError {
     }
 }
 
-/// Wing MAC leading edge x and MAC length (surfaces model), for `%MAC` CG positions.
-fn wing_mac(ac: &crate::model::Aircraft) -> Option<(f64, f64)> {
-    use crate::model::{AeroModel, SurfaceRole};
-    match &ac.aero {
-        AeroModel::Surfaces(s) => {
-            s.surfaces
-                .iter()
-                .find(|x| x.role == SurfaceRole::Wing)
-                .map(|w| {
-                    let p = crate::model::planform::planform(w);
-                    (p.mac_le_geom_m.x, p.mac_m)
-                })
-        }
-        AeroModel::Derivatives(_) | AeroModel::Tables(_) => None,
-    }
-}
-
-/// A CG x position: a length ("2.3 m", bare = m) or a MAC fraction ("25 %MAC").
-fn parse_cg_x(ac: &crate::model::Aircraft, text: &str, flag: &str) -> Result<f64, CliError> {
-    let t = text.trim();
-    if let Some(num_part) = t.strip_suffix("%MAC").or_else(|| t.strip_suffix("%mac")) {
-        let pct: f64 = num_part.trim().parse().map_err(|_| {
-            CliError::input_msg(format!("--{flag} {text}: expected a number before %MAC"))
-        })?;
-        let (le, mac) = wing_mac(ac).ok_or_else(|| {
-            CliError::input_msg(format!(
-                "--{flag} {text}: %MAC needs a wing surface; give the CG as a length"
-            ))
-        })?;
-        return Ok(le + pct / 100.0 * mac);
-    }
-    units::parse_expect(t, Dim::LENGTH).map_err(|e| CliError::input_msg(format!("--{flag}: {e}")))
-}
-
 /// The vehicle with `--mass`/`--cg` applied, and the trim condition from the flags over
 /// `[condition]`.
 fn resolve_condition(
     ac: &crate::model::Aircraft,
     c: &ConditionArgs,
+    m: &ManoeuvreArgs,
 ) -> Result<(crate::model::Aircraft, TrimCondition), CliError> {
-    use crate::model::AirspeedSpec;
-    use crate::physics::atmosphere;
+    use crate::input::vehicle::Checked;
+    let point = resolve_point(c, ac)?;
     let mut ac = ac.clone();
-    let parse = |flag: &str, text: &str, dim: Dim| {
-        units::parse_expect(text, dim).map_err(|e| CliError::input_msg(format!("--{flag}: {e}")))
-    };
-    if let Some(m) = &c.mass {
-        let v = parse("mass", m, Dim::MASS)?;
-        if v.is_nan() || v <= 0.0 {
-            return Err(CliError::input_msg("--mass must be positive"));
-        }
-        ac.mass.mass_kg = v;
-    }
-    if let Some(cg) = &c.cg {
-        ac.mass.cg_geom_m.x = parse_cg_x(&ac, cg, "cg")?;
-    }
-    let altitude_m = match &c.altitude {
-        Some(a) => parse("altitude", a, Dim::LENGTH)?,
-        None => ac.condition.altitude_m,
-    };
-    let dt_k = match &c.temperature_offset {
-        Some(t) => parse("temperature-offset", t, Dim::TEMPERATURE)?,
-        None => ac.condition.temperature_offset_k,
-    };
-    let atm = atmosphere::us1976(altitude_m, dt_k)
-        .map_err(|e| CliError::input_msg(format!("--altitude: {e}")))?;
-    let spec = if let Some(v) = &c.airspeed {
-        AirspeedSpec::Tas(parse("airspeed", v, Dim::VELOCITY)?)
-    } else if let Some(v) = &c.eas {
-        AirspeedSpec::Eas(parse("eas", v, Dim::VELOCITY)?)
-    } else if let Some(m) = c.mach {
-        AirspeedSpec::Mach(m)
-    } else {
-        ac.condition.airspeed
-    };
-    let tas = match spec {
-        AirspeedSpec::Tas(v) => v,
-        AirspeedSpec::Eas(v) => v * (atmosphere::RHO0_KG_M3 / atm.density_kg_m3).sqrt(),
-        AirspeedSpec::Mach(m) => m * atm.speed_of_sound_m_s,
-    };
-    if !(tas > 0.0 && tas.is_finite()) {
-        return Err(CliError::input_msg("the airspeed must be positive"));
-    }
-    let gamma = match &c.gamma {
-        Some(g) => parse("gamma", g, Dim::ANGLE)?,
+    ac.mass.mass_kg = point.mass_kg;
+    ac.mass.cg_geom_m.x = point.cg_x_m;
+    let gamma = match &m.gamma {
+        Some(g) => checked_flag("gamma", g, Checked::FlightPathAngle)?,
         None => ac.condition.gamma_rad,
     };
-    let bank = match &c.bank {
-        Some(b) => parse("bank", b, Dim::ANGLE)?,
+    let bank = match &m.bank {
+        Some(b) => checked_flag("bank", b, Checked::BankAngle)?,
         None => ac.condition.bank_rad,
     };
-    let request = match (gamma != 0.0, bank != 0.0, c.load_factor) {
+    let request = match (gamma != 0.0, bank != 0.0, m.load_factor) {
+        (_, _, Some(n)) if !(n.is_finite() && n > 0.0) => {
+            return Err(CliError::input_msg(format!(
+                "--load-factor {n}: the load factor of a pull-up must be positive"
+            )))
+        }
         (_, _, Some(n)) if (n - 1.0).abs() > 0.0 && (gamma != 0.0 || bank != 0.0) => {
             return Err(CliError::input_msg(
                 "--load-factor (pull-up) cannot be combined with --gamma or --bank",
@@ -783,31 +752,26 @@ fn resolve_condition(
         ac,
         TrimCondition {
             request,
-            airspeed_m_s: tas,
-            altitude_m,
-            temperature_offset_k: dt_k,
+            airspeed_m_s: point.airspeed_m_s,
+            altitude_m: point.altitude_m,
+            temperature_offset_k: point.temperature_offset_k,
         },
     ))
 }
 
 /// Parse FROM:TO:STEP into the list of CG x positions.
 fn sweep_points(ac: &crate::model::Aircraft, text: &str) -> Result<Vec<f64>, CliError> {
-    let parts: Vec<&str> = text.split(':').collect();
-    if parts.len() != 3 {
-        return Err(CliError::input_msg(format!(
-            "--sweep-cg {text}: expected FROM:TO:STEP, e.g. 2.2:2.6:0.0004 (m) or 20%MAC:40%MAC:0.02%MAC"
-        )));
-    }
+    let parts = sweep_parts("sweep-cg", text, "2.2 m:2.6 m:0.4 mm")?;
     let pct = parts
         .iter()
         .all(|p| p.trim().to_ascii_uppercase().ends_with("%MAC"));
-    let from = parse_cg_x(ac, parts[0], "sweep-cg")?;
-    let to = parse_cg_x(ac, parts[1], "sweep-cg")?;
+    let from = parse_cg_x("sweep-cg", parts[0], ac)?;
+    let to = parse_cg_x("sweep-cg", parts[1], ac)?;
     let step = if pct {
         let (le, _) = wing_mac(ac).unwrap_or((0.0, 1.0));
-        parse_cg_x(ac, parts[2], "sweep-cg")? - le
+        parse_cg_x("sweep-cg", parts[2], ac)? - le
     } else {
-        parse_cg_x(ac, parts[2], "sweep-cg")?
+        parse_cg_x("sweep-cg", parts[2], ac)?
     };
     if step.is_nan() || step <= 0.0 || to.is_nan() || from.is_nan() || to <= from {
         return Err(CliError::input_msg(format!(

@@ -105,16 +105,16 @@ pub struct Args {
     )]
     pub attitude: String,
     /// Simulated time, e.g. "30 s".
-    #[arg(long, default_value = "10 s")]
+    #[arg(long, default_value = "10 s", allow_hyphen_values = true)]
     pub duration: String,
     /// Output interval of the history and of the extremes, e.g. "0.1 s".
-    #[arg(long, default_value = "0.1 s")]
+    #[arg(long, default_value = "0.1 s", allow_hyphen_values = true)]
     pub dt: String,
     /// Relative tolerance of the Dormand–Prince integrator.
-    #[arg(long, default_value_t = 1e-10)]
+    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
     pub rtol: f64,
     /// Absolute tolerance (rad/s for the rates, 1 for the quaternion).
-    #[arg(long, default_value_t = 1e-12)]
+    #[arg(long, default_value_t = 1e-12, allow_hyphen_values = true)]
     pub atol: f64,
     /// Full 6-DOF flight (flat Earth, NED, quaternion) from a level trim of the vehicle at
     /// its [condition] (or --altitude/--airspeed), under the trim controls plus the
@@ -142,7 +142,7 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true)]
     pub altitude: Option<String>,
     /// --six-dof / --aero: true airspeed, e.g. "60 m/s" (default: the vehicle's [condition]).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub airspeed: Option<String>,
     /// Elevator: --six-dof adds it to the trim value; --aero uses it as given. E.g. "-1 deg".
     #[arg(long, allow_hyphen_values = true)]
@@ -180,7 +180,7 @@ pub struct Args {
     pub turbulence_model: Option<TurbulenceModelArg>,
     /// --turbulence: seed of the white noise, default 1 (the same seed gives the same
     /// record on every machine).
-    #[arg(long, requires = "turbulence")]
+    #[arg(long, requires = "turbulence", allow_hyphen_values = true)]
     pub seed: Option<u64>,
     /// --six-dof: a 1−cos discrete gust "AXIS,AMPLITUDE,LENGTH,START" along body u, v or w,
     /// e.g. "w,5 m/s,100 m,2 s" (MIL-F-8785C §3.7.3; rises over LENGTH, then holds).
@@ -308,6 +308,7 @@ fn read_torque_file(path: &Path, interp: TorqueInterp) -> Result<TorqueTable, Cl
 /// `file:line`. The flap stays at `flap_rad` (the trim's).
 fn read_control_file(
     path: &Path,
+    ac: &crate::model::Aircraft,
     flap_rad: f64,
 ) -> Result<crate::analysis::orient::ControlSchedule, CliError> {
     use crate::analysis::orient::ControlSchedule;
@@ -328,6 +329,20 @@ fn read_control_file(
         return Err(CliError::input_msg(format!(
             "{name}:2: the control schedule has no rows"
         )));
+    }
+    for (line, v) in &rows {
+        let at = format!("{name}:{line}");
+        crate::cli::common::check_deflections(
+            ac,
+            [v[1].to_radians(), v[2].to_radians(), v[3].to_radians()],
+            &at,
+        )?;
+        if !(0.0..=1.0).contains(&v[4]) {
+            return Err(CliError::input_msg(format!(
+                "{at}: throttle {} must be within 0 … 1",
+                num(v[4], 6)
+            )));
+        }
     }
     let t = rows.iter().map(|(_, v)| v[0]).collect();
     let controls = rows
@@ -358,13 +373,21 @@ fn flight_condition(
     use crate::physics::atmosphere;
     let dt_k = ac.condition.temperature_offset_k;
     let altitude_m = match &args.altitude {
-        Some(t) => parse_expect(t, Dim::LENGTH).map_err(|e| unit_err("--altitude", e))?,
+        Some(t) => crate::cli::common::checked_flag(
+            "altitude",
+            t,
+            crate::input::vehicle::Checked::Altitude,
+        )?,
         None => ac.condition.altitude_m,
     };
     let atm = atmosphere::us1976(altitude_m, dt_k)
         .map_err(|e| CliError::input_msg(format!("altitude {altitude_m} m: {e}")))?;
     let airspeed_m_s = match &args.airspeed {
-        Some(t) => parse_expect(t, Dim::VELOCITY).map_err(|e| unit_err("--airspeed", e))?,
+        Some(t) => crate::cli::common::checked_flag(
+            "airspeed",
+            t,
+            crate::input::vehicle::Checked::TrueAirspeed,
+        )?,
         None => match ac.condition.airspeed {
             AirspeedSpec::Tas(v) => v,
             AirspeedSpec::Eas(v) => v * (atmosphere::RHO0_KG_M3 / atm.density_kg_m3).sqrt(),
@@ -414,6 +437,15 @@ fn aero_moments(
         throttle: 0.0,
         flap_rad: 0.0,
     };
+    crate::cli::common::check_deflections(
+        ac,
+        [
+            controls.elevator_rad,
+            controls.aileron_rad,
+            controls.rudder_rad,
+        ],
+        "--elevator/--aileron/--rudder",
+    )?;
     Ok(crate::analysis::orient::AeroMoments {
         model,
         air,
@@ -515,7 +547,29 @@ impl History {
     }
 }
 
+/// Flags of one mode given in another (clap's `requires` does not see a `bool` flag's
+/// absence): refused with the mode they belong to.
+fn refuse_other_modes(args: &Args) -> Result<(), CliError> {
+    let mut wrong: Vec<(&str, &str)> = Vec::new();
+    if args.control_file.is_some() && !args.six_dof {
+        wrong.push(("--control-file", "--six-dof"));
+    }
+    if args.alpha.is_some() && !args.aero {
+        wrong.push(("--alpha", "--aero"));
+    }
+    if args.beta.is_some() && !args.aero {
+        wrong.push(("--beta", "--aero"));
+    }
+    match wrong.first() {
+        Some((flag, mode)) => Err(CliError::input_msg(format!(
+            "{flag} is a flag of `orient {mode}`: add {mode} or leave {flag} out"
+        ))),
+        None => Ok(()),
+    }
+}
+
 pub fn run(args: Args) -> Result<Outcome, CliError> {
+    refuse_other_modes(&args)?;
     if args.six_dof {
         return six_dof::run(&args);
     }
@@ -1187,13 +1241,21 @@ mod six_dof {
     fn trim_condition(args: &Args, ac: &Aircraft) -> Result<TrimCondition, CliError> {
         let dt_k = ac.condition.temperature_offset_k;
         let altitude_m = match &args.altitude {
-            Some(t) => parse_expect(t, Dim::LENGTH).map_err(|e| unit_err("--altitude", e))?,
+            Some(t) => crate::cli::common::checked_flag(
+                "altitude",
+                t,
+                crate::input::vehicle::Checked::Altitude,
+            )?,
             None => ac.condition.altitude_m,
         };
         let atm = atmosphere::us1976(altitude_m, dt_k)
             .map_err(|e| CliError::input_msg(format!("altitude {altitude_m} m: {e}")))?;
         let airspeed_m_s = match &args.airspeed {
-            Some(t) => parse_expect(t, Dim::VELOCITY).map_err(|e| unit_err("--airspeed", e))?,
+            Some(t) => crate::cli::common::checked_flag(
+                "airspeed",
+                t,
+                crate::input::vehicle::Checked::TrueAirspeed,
+            )?,
             None => match ac.condition.airspeed {
                 AirspeedSpec::Tas(v) => v,
                 AirspeedSpec::Eas(v) => v * (atmosphere::RHO0_KG_M3 / atm.density_kg_m3).sqrt(),
@@ -1245,8 +1307,17 @@ mod six_dof {
         controls.elevator_rad += angle_flag("--elevator", &args.elevator)?;
         controls.aileron_rad += angle_flag("--aileron", &args.aileron)?;
         controls.rudder_rad += angle_flag("--rudder", &args.rudder)?;
+        crate::cli::common::check_deflections(
+            &ac,
+            [
+                controls.elevator_rad,
+                controls.aileron_rad,
+                controls.rudder_rad,
+            ],
+            "the trim plus --elevator/--aileron/--rudder",
+        )?;
         let schedule = match &args.control_file {
-            Some(p) => Some(read_control_file(p, trim.controls.flap_rad)?),
+            Some(p) => Some(read_control_file(p, &ac, trim.controls.flap_rad)?),
             None => None,
         };
         let disturbance = disturbance(args, &ac, &trim, &cond)?;

@@ -1,13 +1,11 @@
 //! Shared setup and output of `range`, `climb` and `turn`: the vehicle, the condition flags
 //! resolved against `[condition]`, the drag model, the echo of the inputs in each report.
 
-use super::common::ConditionArgs;
+use super::common::{resolve_point, ConditionArgs};
 use super::CliError;
 use crate::analysis::performance::drag::{parse_polar_override, TrimmedSurfaces};
 use crate::analysis::performance::{DragModel, Isa, ParabolicPolar, PerfError, PerformanceModel};
-use crate::model::{AeroModel, Aircraft, AirspeedSpec, EngineKind};
-use crate::physics::atmosphere::RHO0_KG_M3;
-use crate::units::{parse_expect, Dim};
+use crate::model::{AeroModel, Aircraft, EngineKind};
 use std::path::{Path, PathBuf};
 
 /// Drag-model flags of the performance commands.
@@ -15,14 +13,19 @@ use std::path::{Path, PathBuf};
 pub struct PolarArgs {
     /// Use the parabolic polar CD = CD0 + K·CL² instead of the file's aero model,
     /// e.g. --polar "0.015,0.08".
-    #[arg(long, value_name = "CD0,K")]
+    #[arg(long, value_name = "CD0,K", allow_hyphen_values = true)]
     pub polar: Option<String>,
     /// CL_max for stall speeds (overrides the file's CL_max or the polars' maximum).
-    #[arg(long = "cl-max", value_name = "CL")]
+    #[arg(long = "cl-max", value_name = "CL", allow_hyphen_values = true)]
     pub cl_max: Option<f64>,
     /// Highest Mach number the speed searches consider (the drag models are
     /// incompressible).
-    #[arg(long = "max-mach", value_name = "MACH", default_value_t = 0.95)]
+    #[arg(
+        long = "max-mach",
+        value_name = "MACH",
+        default_value_t = 0.95,
+        allow_hyphen_values = true
+    )]
     pub max_mach: f64,
 }
 
@@ -77,10 +80,6 @@ impl Setup {
     }
 }
 
-fn quantity(flag: &str, text: &str, dim: Dim) -> Result<f64, CliError> {
-    parse_expect(text, dim).map_err(|e| CliError::input_msg(format!("--{flag} \"{text}\": {e}")))
-}
-
 /// Map a core error to the CLI's exit codes (infeasible 1, input 2, numerical 3).
 pub fn perf_error(e: PerfError) -> CliError {
     match e {
@@ -98,64 +97,12 @@ pub fn setup(vehicle: &Path, cond: &ConditionArgs, polar: &PolarArgs) -> Result<
         .iter()
         .map(|w| format!("{}: {}", w.location, w.message))
         .collect();
-    let temperature_offset_k = match &cond.temperature_offset {
-        Some(t) => quantity("temperature-offset", t, Dim::TEMPERATURE)?,
-        None => aircraft.condition.temperature_offset_k,
-    };
+    let point = resolve_point(cond, &aircraft)?;
     let isa = Isa {
-        temperature_offset_k,
+        temperature_offset_k: point.temperature_offset_k,
     };
-    let altitude_m = match &cond.altitude {
-        Some(t) => quantity("altitude", t, Dim::LENGTH)?,
-        None => aircraft.condition.altitude_m,
-    };
-    let air = isa
-        .air(altitude_m)
-        .map_err(|e| CliError::input_msg(e.to_string()))?;
-    let spec = if let Some(t) = &cond.airspeed {
-        Some(AirspeedSpec::Tas(quantity("airspeed", t, Dim::VELOCITY)?))
-    } else if let Some(t) = &cond.eas {
-        Some(AirspeedSpec::Eas(quantity("eas", t, Dim::VELOCITY)?))
-    } else {
-        cond.mach.map(AirspeedSpec::Mach)
-    };
-    let airspeed_from_flag = spec.is_some();
-    let airspeed_m_s = match spec.unwrap_or(aircraft.condition.airspeed) {
-        AirspeedSpec::Tas(v) => v,
-        AirspeedSpec::Eas(v) => v * (RHO0_KG_M3 / air.density_kg_m3).sqrt(),
-        AirspeedSpec::Mach(m) => m * air.speed_of_sound_m_s,
-    };
-    if !(airspeed_m_s.is_finite() && airspeed_m_s > 0.0) {
-        return Err(CliError::input_msg(format!(
-            "the airspeed must be positive, got {airspeed_m_s} m/s"
-        )));
-    }
-    let mass_kg = match &cond.mass {
-        Some(t) => quantity("mass", t, Dim::MASS)?,
-        None => aircraft.mass.mass_kg,
-    };
-    if !(mass_kg.is_finite() && mass_kg > 0.0) {
-        return Err(CliError::input_msg(format!(
-            "the mass must be positive, got {mass_kg} kg"
-        )));
-    }
-    aircraft.mass.mass_kg = mass_kg;
-    if let Some(t) = &cond.cg {
-        let mac = aircraft.reference.chord_m;
-        let x = if let Some(pct) = t.trim().strip_suffix("%MAC") {
-            let f: f64 = pct.trim().parse().map_err(|_| {
-                CliError::input_msg(format!("--cg \"{t}\": expected e.g. \"25 %MAC\""))
-            })?;
-            // Fraction of the MAC aft of the wing's MAC leading edge is not known to the
-            // parabolic polar; only the surfaces model uses the CG.
-            wing_mac_le_x(&aircraft).ok_or_else(|| {
-                CliError::input_msg("--cg in %MAC needs a surfaces model with a wing")
-            })? + f / 100.0 * mac
-        } else {
-            quantity("cg", t, Dim::LENGTH)?
-        };
-        aircraft.mass.cg_geom_m.x = x;
-    }
+    aircraft.mass.mass_kg = point.mass_kg;
+    aircraft.mass.cg_geom_m.x = point.cg_x_m;
     if !(polar.max_mach.is_finite() && polar.max_mach > 0.0) {
         return Err(CliError::input_msg(format!(
             "--max-mach must be positive, got {}",
@@ -169,16 +116,23 @@ pub fn setup(vehicle: &Path, cond: &ConditionArgs, polar: &PolarArgs) -> Result<
             )));
         }
     }
+    let uses_cg = polar.polar.is_none() && !matches!(aircraft.aero, AeroModel::Derivatives(_));
+    if cond.cg.is_some() && !uses_cg {
+        return Err(CliError::input_msg(
+            "--cg: a parabolic polar (the file's [derivatives] or --polar) has no CG; the CG \
+             acts with a surfaces or tables model, trimmed at every speed",
+        ));
+    }
     let drag = drag_model(&aircraft, polar, &mut warnings)?;
     Ok(Setup {
         vehicle: vehicle.to_path_buf(),
         aircraft,
         drag,
         isa,
-        mass_kg,
-        altitude_m,
-        airspeed_m_s,
-        airspeed_from_flag,
+        mass_kg: point.mass_kg,
+        altitude_m: point.altitude_m,
+        airspeed_m_s: point.airspeed_m_s,
+        airspeed_from_flag: point.airspeed_from_flag,
         max_mach: polar.max_mach,
         warnings,
     })
@@ -226,26 +180,6 @@ fn drag_model(
         }
     };
     Ok(drag)
-}
-
-/// x of the wing's mean-aerodynamic-chord leading edge (geometry frame), trapezoidal wing.
-fn wing_mac_le_x(ac: &Aircraft) -> Option<f64> {
-    let AeroModel::Surfaces(s) = &ac.aero else {
-        return None;
-    };
-    let w = s
-        .surfaces
-        .iter()
-        .find(|s| s.role == crate::model::SurfaceRole::Wing)?;
-    let lambda = w.tip_chord_m / w.root_chord_m;
-    let half = if w.symmetric {
-        0.5 * w.span_m
-    } else {
-        w.span_m
-    };
-    // Spanwise station of the MAC: y = (b/6)(1 + 2λ)/(1 + λ) per half span (Raymer fig. 7.3).
-    let y_mac = half / 3.0 * (1.0 + 2.0 * lambda) / (1.0 + lambda);
-    Some(w.root_le_geom_m.x + y_mac * w.sweep_rad.tan())
 }
 
 /// Print the warnings on stderr.

@@ -19,13 +19,13 @@ pub struct Args {
     #[command(flatten)]
     pub output: OutputArgs,
     /// Fuel burned in the cruise, e.g. "4000 lb" (default: [propulsion] fuel).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub fuel: Option<String>,
     /// Cruise at the best-range speed instead of the given airspeed.
     #[arg(long)]
     pub optimum: bool,
     /// Number of speeds in the range-against-speed table (-o).
-    #[arg(long, default_value_t = 41)]
+    #[arg(long, default_value_t = 41, allow_hyphen_values = true)]
     pub points: usize,
     #[command(flatten)]
     pub units: UnitArgs,
@@ -33,6 +33,12 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<Outcome, CliError> {
     let s = setup(&args.vehicle, &args.condition, &args.polar)?;
+    if args.optimum && s.airspeed_from_flag {
+        return Err(CliError::input_msg(
+            "--optimum cruises at the best-range speed: give it or --airspeed/--eas/--mach, \
+             not both",
+        ));
+    }
     warn(&s);
     let model = s.model();
     model.require_engine("range").map_err(perf_error)?;

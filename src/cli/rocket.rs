@@ -75,16 +75,21 @@ pub struct Args {
     #[arg(long)]
     pub vacuum: bool,
     /// Run a Monte Carlo study of N flights with the file's [dispersion]; -o writes runs.csv.
-    #[arg(long = "monte-carlo", value_name = "N")]
+    #[arg(long = "monte-carlo", value_name = "N", allow_hyphen_values = true)]
     pub monte_carlo: Option<u64>,
     /// Seed of the Monte Carlo study.
-    #[arg(long, default_value_t = 1, requires = "monte_carlo")]
+    #[arg(
+        long,
+        default_value_t = 1,
+        requires = "monte_carlo",
+        allow_hyphen_values = true
+    )]
     pub seed: u64,
     /// Run only the K-th of N contiguous slices of the study, e.g. `--shard 3/8`.
     #[arg(long, value_name = "K/N", requires = "monte_carlo")]
     pub shard: Option<String>,
     /// Worker threads for Monte Carlo (default: all cores).
-    #[arg(long)]
+    #[arg(long, requires = "monte_carlo", allow_hyphen_values = true)]
     pub threads: Option<usize>,
 }
 

@@ -5,15 +5,18 @@
 //! Level flight by default; `--gamma` / `--climb-rate` climb or descend; `--bank` or
 //! `--load-factor` a coordinated level turn; `--pull-up --load-factor N` a symmetric pull-up.
 
-use super::common::{emit, write_plot, ConditionArgs, Format, OutputArgs, PlotArgs};
+use super::common::{
+    checked_flag, emit, resolve_point, write_plot, ConditionArgs, Format, ManoeuvreArgs,
+    OutputArgs, PlotArgs,
+};
 use super::{CliError, Outcome};
 use crate::analysis::trim::{
     StaticStability, TrimCondition, TrimError, TrimRequest, TrimResult, Trimmer, RESIDUAL_NAMES,
 };
 use crate::analysis::trim_report::{moments_report, trim_report};
 use crate::input::vehicle::load_aircraft;
-use crate::model::{Aircraft, AirspeedSpec};
-use crate::physics::atmosphere;
+use crate::input::vehicle::Checked;
+use crate::model::Aircraft;
 use crate::report::plot::{Figure, Panel, Series};
 use crate::report::render::View;
 use crate::report::table::num;
@@ -27,6 +30,8 @@ pub struct Args {
     pub vehicle: PathBuf,
     #[command(flatten)]
     pub condition: Box<ConditionArgs>,
+    #[command(flatten)]
+    pub manoeuvre: ManoeuvreArgs,
     /// Rate of climb (negative: descent), e.g. "500 ft/min"; sets the flight-path angle.
     #[arg(
         long = "climb-rate",
@@ -48,11 +53,18 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true, requires = "moments_only")]
     pub beta: Option<String>,
     /// Throttle for --moments-only (0…1; default 0, power off).
-    #[arg(long, requires = "moments_only")]
+    #[arg(long, requires = "moments_only", allow_hyphen_values = true)]
     pub throttle: Option<f64>,
     /// Trim across true airspeeds FROM:TO:STEP (each with a unit or in m/s), e.g.
     /// "40:80:5" or "80 kt:160 kt:10 kt"; CSV to -o FILE or stdout.
-    #[arg(long = "sweep-airspeed", value_name = "FROM:TO:STEP")]
+    /// The sweep sets the airspeed (--airspeed, --eas, --mach are refused with it) and
+    /// prints CSV (--format json is refused).
+    #[arg(
+        long = "sweep-airspeed",
+        value_name = "FROM:TO:STEP",
+        conflicts_with_all = ["airspeed", "eas", "mach", "moments_only"],
+        allow_hyphen_values = true
+    )]
     pub sweep_airspeed: Option<String>,
     #[command(flatten)]
     pub output: Box<OutputArgs>,
@@ -78,56 +90,66 @@ struct Config {
 }
 
 fn resolve(args: &Args, ac: &Aircraft, tr: &mut Trimmer) -> Result<Config, CliError> {
-    let c = &args.condition;
-    let altitude_m = match &c.altitude {
-        Some(t) => quantity("altitude", t, Dim::LENGTH)?,
-        None => ac.condition.altitude_m,
-    };
-    let dt_k = match &c.temperature_offset {
-        Some(t) => parse_temperature_offset(t)?,
-        None => ac.condition.temperature_offset_k,
-    };
-    let atm = atmosphere::us1976(altitude_m, dt_k)
-        .map_err(|e| bad(format!("altitude {altitude_m} m: {e}")))?;
-    let spec = if let Some(t) = &c.airspeed {
-        AirspeedSpec::Tas(quantity("airspeed", t, Dim::VELOCITY)?)
-    } else if let Some(t) = &c.eas {
-        AirspeedSpec::Eas(quantity("eas", t, Dim::VELOCITY)?)
-    } else if let Some(m) = c.mach {
-        AirspeedSpec::Mach(m)
-    } else {
-        ac.condition.airspeed
-    };
-    let v = match spec {
-        AirspeedSpec::Tas(v) => v,
-        AirspeedSpec::Eas(v) => v * (atmosphere::RHO0_KG_M3 / atm.density_kg_m3).sqrt(),
-        AirspeedSpec::Mach(m) => m * atm.speed_of_sound_m_s,
-    };
-    if !(v.is_finite() && v > 0.0) {
-        return Err(bad(format!("the airspeed must be positive (got {v} m/s)")));
+    let point = resolve_point(&args.condition, ac)?;
+    let v = point.airspeed_m_s;
+    let request = request(args, ac, v)?;
+    if args.condition.mass.is_some() {
+        tr.eom.set_mass(point.mass_kg);
     }
-    let mut gamma = match (&c.gamma, &args.climb_rate) {
-        (Some(t), _) => quantity("gamma", t, Dim::ANGLE)?,
+    if args.condition.cg.is_some() {
+        let mut cg = tr.eom.mass.cg_geom_m;
+        cg.x = point.cg_x_m;
+        tr.eom.set_cg(&cg);
+    }
+    Ok(Config {
+        cond: TrimCondition {
+            request,
+            airspeed_m_s: v,
+            altitude_m: point.altitude_m,
+            temperature_offset_k: point.temperature_offset_k,
+        },
+    })
+}
+
+/// The flight-path angle from `--gamma` or `--climb-rate` at true airspeed `v`, else the
+/// file's; `None` when neither flag is given.
+fn gamma_flag(args: &Args, v: f64) -> Result<Option<f64>, CliError> {
+    match (&args.manoeuvre.gamma, &args.climb_rate) {
+        (Some(t), _) => Ok(Some(checked_flag("gamma", t, Checked::FlightPathAngle)?)),
         (None, Some(t)) => {
             let rc = quantity("climb-rate", t, Dim::VELOCITY)?;
-            if rc.abs() >= v {
+            if !(rc.abs() < v) {
                 return Err(bad(format!(
-                    "--climb-rate {t}: {rc} m/s is not below the airspeed {v} m/s"
+                    "--climb-rate {t:?}: {} m/s is not below the airspeed {} m/s",
+                    num(rc, 6),
+                    num(v, 6)
                 )));
             }
-            (rc / v).asin()
+            let g = (rc / v).asin();
+            Checked::FlightPathAngle
+                .check(g)
+                .map_err(|e| bad(format!("--climb-rate {t:?}: {}", e.message)))?;
+            Ok(Some(g))
         }
-        (None, None) => ac.condition.gamma_rad,
-    };
-    let bank = match &c.bank {
-        Some(t) => Some(quantity("bank", t, Dim::ANGLE)?),
-        None if ac.condition.bank_rad != 0.0 && c.load_factor.is_none() => {
+        (None, None) => Ok(None),
+    }
+}
+
+/// What to trim for: level, climb, level turn or pull-up, from the manoeuvre flags over
+/// the file's `[condition]`.
+fn request(args: &Args, ac: &Aircraft, v: f64) -> Result<TrimRequest, CliError> {
+    let m = &args.manoeuvre;
+    let gamma_given = gamma_flag(args, v)?;
+    let gamma = gamma_given.unwrap_or(ac.condition.gamma_rad);
+    let bank = match &m.bank {
+        Some(t) => Some(checked_flag("bank", t, Checked::BankAngle)?),
+        None if ac.condition.bank_rad != 0.0 && m.load_factor.is_none() => {
             Some(ac.condition.bank_rad)
         }
         None => None,
     };
     let request = if args.pull_up {
-        let n = c.load_factor.unwrap_or(1.0);
+        let n = m.load_factor.unwrap_or(1.0);
         if !(n.is_finite() && n > 0.0) {
             return Err(bad(format!("--load-factor {n} must be positive")));
         }
@@ -137,7 +159,7 @@ fn resolve(args: &Args, ac: &Aircraft, tr: &mut Trimmer) -> Result<Config, CliEr
             ));
         }
         TrimRequest::PullUp { load_factor: n }
-    } else if let Some(n) = c.load_factor {
+    } else if let Some(n) = m.load_factor {
         if !(n.is_finite() && n >= 1.0) {
             return Err(bad(format!(
                 "--load-factor {n}: a level turn needs n >= 1 (use --pull-up for a pull-up)"
@@ -156,116 +178,95 @@ fn resolve(args: &Args, ac: &Aircraft, tr: &mut Trimmer) -> Result<Config, CliEr
     } else {
         TrimRequest::Level
     };
-    if matches!(request, TrimRequest::Turn { .. }) && gamma != 0.0 {
-        if c.gamma.is_some() || args.climb_rate.is_some() {
-            return Err(bad(
-                "climbing turns are not supported: a turn is level (γ = 0)",
-            ));
-        }
-        gamma = 0.0;
+    if matches!(request, TrimRequest::Turn { .. }) && gamma_given.is_some_and(|g| g != 0.0) {
+        return Err(bad(
+            "climbing turns are not supported: a turn is level (γ = 0)",
+        ));
     }
-    let _ = gamma;
-    if let Some(t) = &c.mass {
-        let m = quantity("mass", t, Dim::MASS)?;
-        if m.is_nan() || m <= 0.0 {
-            return Err(bad(format!("--mass {t}: the mass must be positive")));
-        }
-        tr.eom.set_mass(m);
-    }
-    if let Some(t) = &c.cg {
-        let x = parse_cg(t, tr)?;
-        let mut cg = tr.eom.mass.cg_geom_m;
-        cg.x = x;
-        tr.eom.set_cg(&cg);
-    }
-    Ok(Config {
-        cond: TrimCondition {
-            request,
-            airspeed_m_s: v,
-            altitude_m,
-            temperature_offset_k: dt_k,
-        },
-    })
+    Ok(request)
 }
 
-fn parse_temperature_offset(t: &str) -> Result<f64, CliError> {
-    // "10 K" (a difference): accept K only; degC offsets equal K offsets.
-    let s = t.trim();
-    let (num, unit) = s.split_at(s.find(|c: char| c.is_alphabetic()).unwrap_or(s.len()));
-    let v: f64 = num.trim().parse().map_err(|_| {
-        bad(format!(
-            "--temperature-offset {t:?}: expected e.g. \"10 K\""
-        ))
-    })?;
-    match unit.trim() {
-        "K" | "degC" | "" => Ok(v),
-        u => Err(bad(format!(
-            "--temperature-offset {t:?}: unit {u:?} is not a temperature difference (use K)"
-        ))),
-    }
-}
-
-/// `--cg "2.3 m"` (geometry x) or `--cg "25 %MAC"` (of the main wing's MAC).
-fn parse_cg(t: &str, tr: &Trimmer) -> Result<f64, CliError> {
-    let s = t.trim();
-    if let Some(n) = s.strip_suffix("%MAC").or_else(|| s.strip_suffix("% MAC")) {
-        let pct: f64 = n
-            .trim()
-            .parse()
-            .map_err(|_| bad(format!("--cg {t:?}: expected e.g. \"25 %MAC\"")))?;
-        let w = tr
-            .eom
-            .aero
-            .surfaces()
-            .and_then(|s| s.main_wing().cloned())
-            .ok_or_else(|| {
-                bad("--cg in %MAC needs a wing surface (model = \"surfaces\"); give a position")
-            })?;
-        return Ok(w.mac_le_x_m + 0.01 * pct * w.mac_m);
-    }
-    quantity("cg", t, Dim::LENGTH)
-}
-
-fn trim_error(e: TrimError, fmt: Format) -> CliError {
+fn trim_error(e: TrimError, _fmt: Format) -> CliError {
     match e {
         TrimError::BadInput(m) => bad(m),
         TrimError::Numerical(m) => CliError::numerical(m),
         TrimError::Infeasible { reason, closest } => {
             let mut msg = format!("trim infeasible: {reason}");
             if let Some(r) = closest {
-                msg.push_str(&format!(
-                    "\nclosest point: alpha {:.4} deg, elevator {:.4} deg, throttle {:.5}, CL {:.5}",
-                    r.alpha_rad.to_degrees(),
-                    r.controls.elevator_rad.to_degrees(),
-                    r.controls.throttle,
-                    r.cl
-                ));
-                msg.push_str("\nresiduals:");
-                for (n, v) in RESIDUAL_NAMES.iter().zip(r.residuals.iter()) {
-                    msg.push_str(&format!(" {n} = {v:.3e}"));
-                }
-            }
-            if fmt == Format::Json {
-                // Keep stdout for results only; the message goes to stderr either way.
+                msg.push_str(&closest_point_text(&r));
             }
             CliError::infeasible(msg)
         }
     }
 }
 
-pub fn run(args: Args) -> Result<Outcome, CliError> {
-    if args.plot.plot.is_some() && (args.sweep_airspeed.is_none() || args.moments_only) {
+/// The closest point of an infeasible trim as a pilot can fly it: each control held to its
+/// limits (the solver's search may go beyond them, e.g. throttle 3) and marked when it is
+/// at one; numbers to a few digits.
+fn closest_point_text(r: &TrimResult) -> String {
+    let shown = |name: &str, value: f64| -> (f64, bool) {
+        match r.margins.iter().find(|m| m.name == name) {
+            Some(m) => (value.clamp(m.min, m.max), !(value > m.min && value < m.max)),
+            None => (value, false),
+        }
+    };
+    let mark = |at: bool| if at { " (at its limit)" } else { "" };
+    let (de, de_at) = shown("elevator", r.controls.elevator_rad);
+    let (th, th_at) = shown("throttle", r.controls.throttle);
+    let mut msg = format!(
+        "\nclosest point: alpha {} deg, elevator {} deg{}, throttle {}{}, CL {}",
+        num(r.alpha_rad.to_degrees(), 4),
+        num(de.to_degrees(), 4),
+        mark(de_at),
+        num(th, 3),
+        mark(th_at),
+        num(r.cl, 4)
+    );
+    msg.push_str("\nresiduals:");
+    for (n, v) in RESIDUAL_NAMES.iter().zip(r.residuals.iter()) {
+        msg.push_str(&format!(" {n} = {v:.3e}"));
+    }
+    msg
+}
+
+/// Refuse the flags the chosen mode (one trim, --moments-only, --sweep-airspeed) would not
+/// use, each with the reason.
+fn refuse_unused(args: &Args) -> Result<(), CliError> {
+    let sweep = args.sweep_airspeed.is_some();
+    if args.plot.plot.is_some() && !sweep {
         return Err(bad(
             "--plot draws a trim sweep: add --sweep-airspeed FROM:TO:STEP (one trim is one \
              point, and its numbers are the table)",
         ));
     }
-    if args.wide && (args.sweep_airspeed.is_some() || args.moments_only) {
+    if args.wide && (sweep || args.moments_only) {
         return Err(bad(
             "--wide adds every number of one trim to its tables; a sweep and --moments-only \
              print all of theirs already",
         ));
     }
+    if args.output.output.is_some() && !sweep {
+        return Err(bad(
+            "-o writes the CSV of a --sweep-airspeed; one trim prints its result on stdout \
+             (--format json or csv)",
+        ));
+    }
+    if sweep && args.output.format == Format::Json {
+        return Err(bad(
+            "--sweep-airspeed writes CSV (one row per speed, to -o FILE or stdout); --format \
+             json is for one trim",
+        ));
+    }
+    if args.moments_only && args.output.format == Format::Csv {
+        return Err(bad(
+            "--moments-only has no CSV row: use --format table or json",
+        ));
+    }
+    Ok(())
+}
+
+pub fn run(args: Args) -> Result<Outcome, CliError> {
+    refuse_unused(&args)?;
     let ac = load_aircraft(&args.vehicle).map_err(CliError::input)?;
     for w in &ac.warnings {
         eprintln!("warning: {}: {}", w.location, w.message);
@@ -439,31 +440,13 @@ fn run_moments(
             );
         }
     }
-    // A moments-only trim has no CSV row of its own: `--format csv` prints the table, as
-    // before.
-    let fmt = if fmt == Format::Csv {
-        Format::Table
-    } else {
-        fmt
-    };
     emit(&report, fmt, View::default())?;
     Ok(Outcome::Success)
 }
 
 fn parse_sweep(s: &str) -> Result<(f64, f64, f64), CliError> {
-    let parts: Vec<&str> = s.split(':').collect();
-    if parts.len() != 3 {
-        return Err(bad(format!(
-            "--sweep-airspeed {s:?}: expected FROM:TO:STEP, e.g. \"40:80:5\" (m/s) or \"80 kt:160 kt:10 kt\""
-        )));
-    }
-    let q = |t: &str| -> Result<f64, CliError> {
-        let t = t.trim();
-        match t.parse::<f64>() {
-            Ok(v) => Ok(v),
-            Err(_) => quantity("sweep-airspeed", t, Dim::VELOCITY),
-        }
-    };
+    let parts = super::common::sweep_parts("sweep-airspeed", s, "80 kt:160 kt:10 kt")?;
+    let q = |t: &str| -> Result<f64, CliError> { quantity("sweep-airspeed", t, Dim::VELOCITY) };
     let (a, b, st) = (q(parts[0])?, q(parts[1])?, q(parts[2])?);
     if !(a > 0.0 && b > 0.0 && st > 0.0) || b < a {
         return Err(bad(format!(

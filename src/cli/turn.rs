@@ -1,7 +1,9 @@
 //! `flightmech turn`: load factor, radius, rate and stall speed of a level turn, and the turn
 //! envelope against speed (sustained, instantaneous, corner speed).
 
-use super::common::{emit, write_plot, write_rows, ConditionArgs, OutputArgs, PlotArgs, UnitArgs};
+use super::common::{
+    checked_flag, emit, write_plot, write_rows, ConditionArgs, OutputArgs, PlotArgs, UnitArgs,
+};
 use super::performance::{linspace, perf_error, setup, warn, PolarArgs};
 use super::{CliError, Outcome};
 use crate::analysis::performance::solve::Maximum;
@@ -11,8 +13,8 @@ use crate::analysis::performance::turn::{
     EnvelopeRow, LevelTurn, TurnLimit,
 };
 use crate::analysis::performance::G0_M_S2;
+use crate::input::vehicle::Checked;
 use crate::report::plot::{Figure, Legend, Panel, Series};
-use crate::units::{parse_expect, Dim};
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -21,12 +23,18 @@ pub struct Args {
     pub vehicle: PathBuf,
     #[command(flatten)]
     pub condition: ConditionArgs,
+    /// Bank angle of the level turn, e.g. "60 deg" (default: [condition] bank).
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "load_factor")]
+    pub bank: Option<String>,
+    /// Load factor n = L/W of the level turn, g (instead of --bank).
+    #[arg(long = "load-factor", allow_hyphen_values = true)]
+    pub load_factor: Option<f64>,
     #[command(flatten)]
     pub polar: PolarArgs,
     #[command(flatten)]
     pub output: OutputArgs,
     /// Number of speeds in the turn-envelope table (-o).
-    #[arg(long, default_value_t = 41)]
+    #[arg(long, default_value_t = 41, allow_hyphen_values = true)]
     pub points: usize,
     #[command(flatten)]
     pub plot: PlotArgs,
@@ -42,18 +50,10 @@ pub fn run(args: Args) -> Result<Outcome, CliError> {
     warn(&s);
     let model = s.model();
     let v = s.airspeed_m_s;
-    let n = match (&args.condition.bank, args.condition.load_factor) {
-        (Some(b), None) => {
-            let bank = parse_expect(b, Dim::ANGLE)
-                .map_err(|e| CliError::input_msg(format!("--bank \"{b}\": {e}")))?;
-            load_factor_for_bank(bank).map_err(perf_error)?
-        }
+    let n = match (&args.bank, args.load_factor) {
+        (Some(b), _) => load_factor_for_bank(checked_flag("bank", b, Checked::BankAngle)?)
+            .map_err(perf_error)?,
         (None, Some(n)) => n,
-        (Some(_), Some(_)) => {
-            return Err(CliError::input_msg(
-                "give either --bank or --load-factor, not both",
-            ))
-        }
         (None, None) => {
             if s.aircraft.condition.bank_rad != 0.0 {
                 load_factor_for_bank(s.aircraft.condition.bank_rad).map_err(perf_error)?

@@ -2,7 +2,7 @@
 //! `[aero]`, `[[surface]]` (with `[[surface.control]]`, `[[surface.section]]`), `[[body]]`,
 //! `[derivatives]`, `[propulsion]`, `[limits]`, `[flying_qualities]`.
 
-use super::checks::{bounded, inertia, opt_bounded_angle, positive, Bounds, Show};
+use super::checks::{bounded, inertia, opt_bounded_angle, positive, Bounds, Checked, Show};
 use super::doc::{Res, Table, Value};
 use super::error::ErrorKind;
 use super::files;
@@ -205,7 +205,7 @@ pub(crate) fn mass_properties(t: &Table, need_inertia: bool) -> Res<MassProperti
     }
     let mv = t.req("mass", "\"1100 kg\"")?;
     let mass = mv.quantity(Dim::MASS)?;
-    let mass = positive(&mv, mass, (0.1, 700_000.0), "kg", "the mass")?;
+    let mass = bounded(&mv, mass, Checked::Mass.bounds(), Checked::Mass.what())?;
     let cg = t
         .req("cg", "[\"2.35 m\", \"0 m\", \"0.25 m\"]")?
         .vec3(Dim::LENGTH)?;
@@ -262,7 +262,7 @@ fn mass_from_file(t: &Table, fv: &Value, need_inertia: bool) -> Res<MassProperti
         }
     }
     let [mass, ixx, iyy, izz, ixy, ixz, iyz] = super::tables::tables_mass(t)?;
-    let mass = positive(fv, mass, (0.1, 700_000.0), "kg", "the mass")?;
+    let mass = bounded(fv, mass, Checked::Mass.bounds(), Checked::Mass.what())?;
     let cg = t
         .req("cg", "[\"2.35 m\", \"0 m\", \"0.25 m\"]")?
         .vec3(Dim::LENGTH)?;
@@ -286,23 +286,20 @@ fn mass_from_file(t: &Table, fv: &Value, need_inertia: bool) -> Res<MassProperti
 /// temperature unit (degC, degF) is refused with a hint, since "10 degC" would mean 283.15 K.
 pub(super) fn temperature_offset(v: &Value) -> Res<f64> {
     if let Ok(s) = v.string() {
-        let s = s.trim();
-        if s.ends_with("degC") || s.ends_with("degF") {
-            return Err(v
-                .error(
-                    ErrorKind::Unit,
-                    format!("`{s}` is an absolute temperature, but an offset from ISA is expected"),
-                )
-                .with_help("give the offset in kelvin, e.g. \"10 K\" for ISA + 10 K"));
-        }
+        super::checks::absolute_temperature(s)
+            .map_err(|e| v.error(ErrorKind::Unit, e.message).with_help(e.help))?;
     }
-    let x = v.quantity(Dim::TEMPERATURE)?;
-    bounded(
-        v,
-        x,
-        Bounds::new((-80.0, 80.0), (-40.0, 40.0), Show::Si("K")),
-        "the ISA temperature offset",
-    )
+    checked(v, Checked::TemperatureOffset)
+}
+
+/// The value of `v` as the quantity `q`, checked against the bounds a flag giving it meets.
+fn checked(v: &Value, q: Checked) -> Res<f64> {
+    let x = if q == Checked::Mach {
+        v.number()?
+    } else {
+        v.quantity(q.dim())?
+    };
+    bounded(v, x, q.bounds(), q.what())
 }
 
 fn condition(t: &Table) -> Res<Condition> {
@@ -319,13 +316,7 @@ fn condition(t: &Table) -> Res<Condition> {
         "heading",
         "wind",
     ])?;
-    let av = t.req("altitude", "\"3000 m\"")?;
-    let altitude_m = bounded(
-        &av,
-        av.quantity(Dim::LENGTH)?,
-        Bounds::new((-5000.0, 86_000.0), (-500.0, 20_000.0), Show::Si("m")),
-        "the altitude",
-    )?;
+    let altitude_m = checked(&t.req("altitude", "\"3000 m\"")?, Checked::Altitude)?;
     let given: Vec<&str> = ["airspeed", "eas", "mach"]
         .into_iter()
         .filter(|k| t.has(k))
@@ -343,49 +334,22 @@ fn condition(t: &Table) -> Res<Condition> {
             .error(ErrorKind::MissingKey, format!("[condition]: {msg}"))
             .with_help("e.g. `airspeed = \"60 m/s\"`"));
     }
-    let speed_bounds = Bounds::exclusive((0.0, 3000.0), (5.0, 700.0), Show::Si("m/s"));
     let airspeed = match given[0] {
-        "airspeed" => {
-            let v = t.req("airspeed", "")?;
-            AirspeedSpec::Tas(bounded(
-                &v,
-                v.quantity(Dim::VELOCITY)?,
-                speed_bounds,
-                "the true airspeed",
-            )?)
-        }
-        "eas" => {
-            let v = t.req("eas", "")?;
-            AirspeedSpec::Eas(bounded(
-                &v,
-                v.quantity(Dim::VELOCITY)?,
-                speed_bounds,
-                "the equivalent airspeed",
-            )?)
-        }
-        _ => {
-            let v = t.req("mach", "")?;
-            AirspeedSpec::Mach(bounded(
-                &v,
-                v.number()?,
-                Bounds::exclusive((0.0, 10.0), (0.02, 2.5), Show::Si("")),
-                "the Mach number",
-            )?)
-        }
+        "airspeed" => AirspeedSpec::Tas(checked(&t.req("airspeed", "")?, Checked::TrueAirspeed)?),
+        "eas" => AirspeedSpec::Eas(checked(&t.req("eas", "")?, Checked::EquivalentAirspeed)?),
+        _ => AirspeedSpec::Mach(checked(&t.req("mach", "")?, Checked::Mach)?),
     };
-    let angle = |k: &str, err: f64, warn: f64, what: &str| -> Res<f64> {
-        opt_bounded_angle(
-            t,
-            k,
-            Bounds::exclusive((-err, err), (-warn, warn), Show::Deg),
-            what,
-        )
+    let angle = |k: &str, q: Checked| -> Res<f64> {
+        match t.get(k) {
+            None => Ok(0.0),
+            Some(v) => checked(&v, q),
+        }
     };
     Ok(Condition {
         altitude_m,
         airspeed,
-        gamma_rad: angle("gamma", 90.0 * DEG, 30.0 * DEG, "the flight-path angle")?,
-        bank_rad: angle("bank", 90.0 * DEG, 75.0 * DEG, "the bank angle")?,
+        gamma_rad: angle("gamma", Checked::FlightPathAngle)?,
+        bank_rad: angle("bank", Checked::BankAngle)?,
         temperature_offset_k: match t.get("temperature_offset") {
             Some(v) => temperature_offset(&v)?,
             None => 0.0,

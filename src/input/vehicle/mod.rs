@@ -19,6 +19,7 @@ mod files;
 mod rocket;
 mod tables;
 
+pub use checks::{Checked, OutOfBounds};
 pub use error::{ErrorKind, VehicleError};
 pub use files::{CsvTableError, DragTableError};
 
