@@ -296,7 +296,7 @@ mod cli {
 
     #[test]
     fn bad_flags_exit_2_with_a_message() {
-        let cases: [(&[&str], &str); 8] = [
+        let cases: [(&[&str], &str); 10] = [
             (
                 &["--from", "0", "--to", "1000", "--step", "0"],
                 "step must be positive",
