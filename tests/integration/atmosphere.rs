@@ -315,16 +315,16 @@ mod cli {
             (&["--altitude", "10 kg"], "--altitude"),
             (
                 &["--altitude", "3000", "--temperature-offset", "-300 K"],
-                "not physically possible",
+                "-80 K",
             ),
             // the vehicle file's bounds and units (issue 17 item 9)
             (
                 &["--altitude", "3000", "--temperature-offset", "1000 K"],
-                "≤ 80 K",
+                "80 K",
             ),
             (
                 &["--altitude", "3000", "--temperature-offset", "-15 degC"],
-                "absolute temperature",
+                "absolute",
             ),
         ];
         for (args, msg) in cases {

@@ -716,3 +716,93 @@ fn every_command_is_probed() {
         assert!(probed.contains(&c.as_str()), "`{c}` has no flags test");
     }
 }
+
+fn fm(args: &[&str]) -> (i32, String) {
+    let out = Command::cargo_bin("flightmech")
+        .unwrap()
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Item 9: the file's own condition is held to what `trim` solves, so `check` refuses it
+/// with file:line:col (bank 85°, altitude 85 km were accepted by `check`, refused by `trim`).
+#[test]
+fn check_refuses_what_trim_refuses() {
+    let dir = tempfile::tempdir().unwrap();
+    let lab4 = std::fs::read_to_string(repo("aircraft/lab4.toml")).unwrap();
+    let polars = repo("aircraft/polars");
+    let lab4 = lab4.replace("polars/", &format!("{polars}/"));
+    for (from, to, key) in [
+        (
+            "altitude = \"3000 m\"",
+            "altitude = \"85 km\"",
+            "condition.altitude",
+        ),
+        (
+            "airspeed = \"60 m/s\"",
+            "airspeed = \"60 m/s\"\nbank = \"85 deg\"",
+            "condition.bank",
+        ),
+        (
+            "airspeed = \"60 m/s\"",
+            "airspeed = \"60 m/s\"\ngamma = \"85 deg\"",
+            "condition.gamma",
+        ),
+    ] {
+        let p = dir.path().join("a.toml");
+        std::fs::write(&p, lab4.replacen(from, to, 1)).unwrap();
+        let p = p.display().to_string();
+        let (code, err) = fm(&["check", &p]);
+        assert_eq!(code, 2, "{key}: {err}");
+        assert!(err.contains(key) && err.contains("a.toml:"), "{key}: {err}");
+        let (code, _) = fm(&["trim", &p]);
+        assert_eq!(code, 2, "{key}");
+    }
+}
+
+/// Item 9: `--cg` takes negative lengths and refuses NaN at parse time; mixed units in a
+/// sweep and deflections beyond the limits are refused; item 8: a flag of another command
+/// is a usage error without clap's "-- --flag" tip.
+#[test]
+fn cg_sweeps_and_deflections_are_checked_when_parsed() {
+    let lab4 = repo("aircraft/lab4.toml");
+    let (_, err) = fm(&["trim", &lab4, "--cg", "-0.2 m"]);
+    assert!(!err.contains("unexpected argument"), "{err}");
+    for cmd in ["trim", "modes"] {
+        let (code, err) = fm(&[cmd, &lab4, "--cg", "nan %MAC"]);
+        assert_eq!(code, 2);
+        assert!(err.contains("finite"), "{cmd}: {err}");
+    }
+    let (code, err) = fm(&["trim", &lab4, "--sweep-airspeed", "40 kt:60 kt:5 m/s"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("different"), "{err}");
+    let (code, err) = fm(&["orient", &lab4, "--aero", "--elevator", "40 deg"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("beyond its limits"), "{err}");
+    let (code, err) = fm(&["range", &repo("aircraft/b747.toml"), "--bank", "30 deg"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("--bank") && !err.contains("tip: to pass"),
+        "{err}"
+    );
+}
+
+/// Item 10: the closest point of an infeasible trim is what can be flown (throttle at most
+/// 1, marked at its limit), not the solver's search bound.
+#[test]
+fn closest_point_holds_controls_to_their_limits() {
+    let (code, err) = fm(&["trim", &repo("aircraft/lab4.toml"), "--mass", "3000 kg"]);
+    assert_eq!(code, 1, "{err}");
+    let closest = err.split("closest point").nth(1).expect("a closest point");
+    let closest = closest.split("residuals").next().unwrap().replace('│', " ");
+    let closest = closest.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        closest.contains("throttle 1.00 (at its limit)"),
+        "{closest}"
+    );
+}
