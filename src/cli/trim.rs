@@ -538,7 +538,7 @@ fn run_sweep(
         out.push('\n');
     }
     match &args.output.output {
-        Some(p) => std::fs::write(p, out)
+        Some(p) => crate::report::output::write_atomic(p, out.as_bytes())
             .map_err(|e| CliError::io(&format!("writing {}", p.display()), e))?,
         None => write_stdout(&out)?,
     }
