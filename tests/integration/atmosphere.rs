@@ -296,7 +296,7 @@ mod cli {
 
     #[test]
     fn bad_flags_exit_2_with_a_message() {
-        let cases: [(&[&str], &str); 8] = [
+        let cases: [(&[&str], &str); 10] = [
             (
                 &["--from", "0", "--to", "1000", "--step", "0"],
                 "step must be positive",
@@ -315,7 +315,16 @@ mod cli {
             (&["--altitude", "10 kg"], "--altitude"),
             (
                 &["--altitude", "3000", "--temperature-offset", "-300 K"],
-                "not physical",
+                "-80 K",
+            ),
+            // the vehicle file's bounds and units (issue 17 item 9)
+            (
+                &["--altitude", "3000", "--temperature-offset", "1000 K"],
+                "80 K",
+            ),
+            (
+                &["--altitude", "3000", "--temperature-offset", "-15 degC"],
+                "absolute",
             ),
         ];
         for (args, msg) in cases {
