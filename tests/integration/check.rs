@@ -193,16 +193,23 @@ fn reynolds_coverage_per_surface_at_the_condition() {
     let fin = &j["surfaces"][2]["reynolds_at_condition"];
     let re_max = fin["reynolds_max"].as_f64().unwrap();
     let re_min = fin["reynolds_min"].as_f64().unwrap();
-    assert!((re_max - 60.0 * 1.80 / nu).abs() / re_max < 5e-4, "{re_max}");
-    assert!((re_min - 60.0 * 1.053 / nu).abs() / re_min < 5e-4, "{re_min}");
+    assert!(
+        (re_max - 60.0 * 1.80 / nu).abs() / re_max < 5e-4,
+        "{re_max}"
+    );
+    assert!(
+        (re_min - 60.0 * 1.053 / nu).abs() / re_min < 5e-4,
+        "{re_min}"
+    );
     assert_eq!(fin["polar_reynolds_max"].as_f64(), Some(4.0e6));
     assert_eq!(fin["covered"], false);
     // The wing (chord 1.132 m, Re 3.65e6) lies inside its 2e6 … 5e6 polars.
     assert_eq!(j["surfaces"][0]["reynolds_at_condition"]["covered"], true);
     let w: Vec<_> = j["warnings"].as_array().unwrap().iter().collect();
     assert!(
-        w.iter().any(|x| x["message"].as_str().unwrap().contains("surface `fin`")
-            && x["message"].as_str().unwrap().contains("5.797e6")),
+        w.iter()
+            .any(|x| x["message"].as_str().unwrap().contains("surface `fin`")
+                && x["message"].as_str().unwrap().contains("5.797e6")),
         "{w:?}"
     );
     check(&["aircraft/lab4.toml"])

@@ -40,11 +40,13 @@ pub fn induced_at_bound(mesh: &Mesh, g: &[f64], k: usize, core2: f64) -> Vec<Vec
     let p = &mesh.panels;
     // Column-major: column j holds horseshoe j's velocity at every midpoint.
     let mut vel = vec![Vector3::zeros(); n * n];
-    vel.par_chunks_mut(n.max(1)).enumerate().for_each(|(j, col)| {
-        for (i, v) in col.iter_mut().enumerate() {
-            *v = horseshoe(&p[i].mid(), &p[j].a, &p[j].b, core2);
-        }
-    });
+    vel.par_chunks_mut(n.max(1))
+        .enumerate()
+        .for_each(|(j, col)| {
+            for (i, v) in col.iter_mut().enumerate() {
+                *v = horseshoe(&p[i].mid(), &p[j].a, &p[j].b, core2);
+            }
+        });
     let gm = Mat::<f64>::from_fn(n, k, |j, a| g[j * k + a]);
     let comp: Vec<Mat<f64>> = (0..3)
         .into_par_iter()

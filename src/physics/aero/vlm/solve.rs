@@ -20,8 +20,8 @@ use super::influence::horseshoe;
 use super::mesh::Mesh;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
-use rayon::prelude::*;
 use nalgebra::Vector3;
+use rayon::prelude::*;
 
 /// Onset basis vector k (0..6) at point p: translations x̂, ŷ, ẑ, then −ê × p.
 #[inline]
@@ -57,12 +57,13 @@ pub fn solve(
     // Column j is horseshoe j's normalwash at every control point (column-major storage,
     // filled in parallel: the N² Biot–Savart evaluations are most of the set-up).
     let mut data = vec![0.0; n * n];
-    data.par_chunks_mut(n.max(1)).enumerate().for_each(|(j, col)| {
-        for (i, x) in col.iter_mut().enumerate() {
-            *x = horseshoe(&p[i].cp, &p[j].a, &p[j].b, core2)
-                .dot(&p[i].normal);
-        }
-    });
+    data.par_chunks_mut(n.max(1))
+        .enumerate()
+        .for_each(|(j, col)| {
+            for (i, x) in col.iter_mut().enumerate() {
+                *x = horseshoe(&p[i].cp, &p[j].a, &p[j].b, core2).dot(&p[i].normal);
+            }
+        });
     let a = Mat::<f64>::from_fn(n, n, |i, j| data[j * n + i]);
     drop(data);
     let mut rhs = Mat::<f64>::zeros(n, k);

@@ -436,10 +436,20 @@ fn defaults_are_converged() {
     ];
     for (name, fine) in [("spanwise", table(2, 1)), ("chordwise", table(1, 2))] {
         for &(c, v) in checks {
-            let (a, b) = (d.stability.get(c, v).unwrap(), fine.stability.get(c, v).unwrap());
+            let (a, b) = (
+                d.stability.get(c, v).unwrap(),
+                fine.stability.get(c, v).unwrap(),
+            );
             let rel = (b - a).abs() / a.abs();
-            eprintln!("{name} ×2: d{c}/d{v} {a:.5} → {b:.5} ({:+.2} %)", 100.0 * (b / a - 1.0));
-            assert!(rel <= 0.02, "{name} doubling moves d{c}/d{v} by {:.2} %", 100.0 * rel);
+            eprintln!(
+                "{name} ×2: d{c}/d{v} {a:.5} → {b:.5} ({:+.2} %)",
+                100.0 * (b / a - 1.0)
+            );
+            assert!(
+                rel <= 0.02,
+                "{name} doubling moves d{c}/d{v} by {:.2} %",
+                100.0 * rel
+            );
         }
         let scale = d.stability.get("Cn", "r_hat").unwrap().abs();
         for v in ["p_hat", "da"] {
@@ -476,7 +486,12 @@ fn fast_polar_is_bit_identical_to_the_polar_set() {
                 let f = fast.sample(set, a, re, OutOfRange::Clamp).unwrap();
                 assert_eq!(
                     (f.cl.to_bits(), f.cd.to_bits(), f.cm.to_bits(), f.clamped),
-                    (slow.cl.to_bits(), slow.cd.to_bits(), slow.cm.to_bits(), slow.clamped),
+                    (
+                        slow.cl.to_bits(),
+                        slow.cd.to_bits(),
+                        slow.cm.to_bits(),
+                        slow.clamped
+                    ),
                     "α {a} Re {re}"
                 );
                 let e = fast.sample(set, a, re, OutOfRange::Error).is_err();

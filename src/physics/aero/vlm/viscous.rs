@@ -158,7 +158,10 @@ impl FastSet {
             ps[0].eval(alpha)
         } else {
             let re_c = reynolds.clamp(re_lo, re_hi);
-            let j = ps.partition_point(|p| p.reynolds <= re_c).clamp(1, ps.len() - 1) - 1;
+            let j = ps
+                .partition_point(|p| p.reynolds <= re_c)
+                .clamp(1, ps.len() - 1)
+                - 1;
             let (a, b) = (ps[j].eval(alpha), ps[j + 1].eval(alpha));
             let w = (re_c - ps[j].reynolds) / (ps[j + 1].reynolds - ps[j].reynolds);
             [0, 1, 2].map(|q| a[q] + w * (b[q] - a[q]))
