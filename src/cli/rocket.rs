@@ -1494,7 +1494,14 @@ fn study_figure(
     for (s, color) in [(1.0, "#009E73"), (2.0, "#E69F00"), (3.0, "#CC79A7")] {
         scatter = scatter.ellipse(
             PlotEllipse::new(
-                &format!("{s}σ ({:.1} %)", 100.0 * ellipse_probability(s)),
+                &match l.fraction_within(&east, &north, s) {
+                    Some(f) => format!(
+                        "{s}σ: {:.1} % of runs (normal: {:.1} %)",
+                        100.0 * f,
+                        100.0 * ellipse_probability(s)
+                    ),
+                    None => format!("{s}σ"),
+                },
                 (l.mean_east_m * k, l.mean_north_m * k),
                 (s * l.semi_major_m * k, s * l.semi_minor_m * k),
                 l.major_axis_from_east_rad(),

@@ -424,6 +424,40 @@ impl Ellipse {
     pub fn major_axis_from_east_rad(&self) -> f64 {
         std::f64::consts::FRAC_PI_2 - self.major_axis_azimuth_rad
     }
+
+    /// Fraction of the points (east, north) inside the k·σ ellipse: Mahalanobis distance
+    /// (u/a)² + (v/b)² ≤ k², u and v the offsets from the mean along the major and minor axes
+    /// (a, b the 1σ semi-axes). What the ellipse actually holds, whatever the scatter's
+    /// shape — [`ellipse_probability`] is the fraction only for a normal scatter. A zero
+    /// semi-axis holds the points on its line. `None` without points.
+    pub fn fraction_within(&self, east: &[f64], north: &[f64], k: f64) -> Option<f64> {
+        if east.is_empty() {
+            return None;
+        }
+        let th = self.major_axis_from_east_rad();
+        let (c, s) = (th.cos(), th.sin());
+        let (a, b) = (self.semi_major_m, self.semi_minor_m);
+        let scale = a.max(b).max(1e-300);
+        let term = |x: f64, r: f64| {
+            if r > 1e-12 * scale {
+                (x / r).powi(2)
+            } else if x.abs() <= 1e-9 * scale {
+                0.0
+            } else {
+                f64::INFINITY
+            }
+        };
+        let inside = east
+            .iter()
+            .zip(north)
+            .filter(|&(&e, &n)| {
+                let (de, dn) = (e - self.mean_east_m, n - self.mean_north_m);
+                let (u, v) = (de * c + dn * s, -de * s + dn * c);
+                term(u, a) + term(v, b) <= k * k
+            })
+            .count();
+        Some(inside as f64 / east.len() as f64)
+    }
 }
 
 /// Landing ellipse of points (east, north): eigen-decomposition of the sample covariance,
@@ -772,6 +806,43 @@ pub fn check_coverage(files: &[FileRuns]) -> Result<Coverage, String> {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn ellipse_fraction_counts_the_points_inside() {
+        // A (2, 1) ellipse with its major axis east: four points just inside its 2σ
+        // ellipse on the axes, one outside; none inside 1σ.
+        let e = Ellipse {
+            mean_east_m: 0.0,
+            mean_north_m: 0.0,
+            covariance_m2: [[4.0, 0.0], [0.0, 1.0]],
+            semi_major_m: 2.0,
+            semi_minor_m: 1.0,
+            major_axis_azimuth_rad: std::f64::consts::FRAC_PI_2,
+        };
+        let east = [3.9, -3.9, 0.0, 0.0, 5.0];
+        let north = [0.0, 0.0, 1.9, -1.9, 3.0];
+        assert_eq!(e.fraction_within(&east, &north, 2.0), Some(0.8));
+        assert_eq!(e.fraction_within(&east, &north, 1.0), Some(0.0));
+        assert_eq!(e.fraction_within(&[], &[], 1.0), None);
+        // A normal scatter (Box–Muller on a regular 60 × 60 grid of uniforms, 3600 points)
+        // holds 1 − exp(−k²/2) of its points: 39.3 % at 1σ, 86.5 % at 2σ, within 2 %.
+        let (mut xs, mut ys) = (Vec::new(), Vec::new());
+        for i in 0..60 {
+            for j in 0..60 {
+                let (u1, u2) = ((i as f64 + 0.5) / 60.0, (j as f64 + 0.5) / 60.0);
+                let r = (-2.0 * u1.ln()).sqrt();
+                let t = 2.0 * std::f64::consts::PI * u2;
+                xs.push(3.0 + 2.0 * r * t.cos());
+                ys.push(-1.0 + r * t.sin());
+            }
+        }
+        let c = landing_ellipse(&xs, &ys);
+        for k in [1.0, 2.0] {
+            let f = c.fraction_within(&xs, &ys, k).unwrap();
+            assert!((f - ellipse_probability(k)).abs() < 0.02, "{k}: {f}");
+        }
+    }
+
     use super::*;
 
     #[test]
