@@ -620,9 +620,10 @@ mod plots {
         let legend = legend_texts(&doc);
         assert_eq!(legend.len(), 1);
         assert_eq!(legend[0][..3], ["landing (200)", "launch", "nominal"]);
-        for (label, (k, normal)) in legend[0][3..]
-            .iter()
-            .zip([("1σ", "39.3"), ("2σ", "86.5"), ("3σ", "98.9")])
+        for (label, (k, normal)) in
+            legend[0][3..]
+                .iter()
+                .zip([("1σ", "39.3"), ("2σ", "86.5"), ("3σ", "98.9")])
         {
             assert!(
                 label.starts_with(&format!("{k}: "))
@@ -630,8 +631,16 @@ mod plots {
                 "{label}"
             );
             // A share of 200 runs is a multiple of 0.5 %.
-            let pct: f64 = label[k.len() + 2..].split(' ').next().unwrap().parse().unwrap();
-            assert!((pct * 2.0 - (pct * 2.0).round()).abs() < 1e-9 && pct <= 100.0, "{label}");
+            let pct: f64 = label[k.len() + 2..]
+                .split(' ')
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap();
+            assert!(
+                (pct * 2.0 - (pct * 2.0).round()).abs() < 1e-9 && pct <= 100.0,
+                "{label}"
+            );
         }
         assert_eq!(class(&doc, "ellipse").len(), 3);
         // 200 landings + launch + nominal, + 3 legend markers.
