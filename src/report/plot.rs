@@ -18,7 +18,8 @@
 //! the order given, clipped to the plot area. Tick choice: the step is the smallest of
 //! {1, 2, 5}·10ᵏ that gives at most one tick per ~70 px (x) or ~45 px (y), and the axis runs
 //! from the tick at or below the data to the tick at or above it (Heckbert, "Nice numbers for
-//! graph labels", Graphics Gems, 1990).
+//! graph labels", Graphics Gems, 1990); where the data end exactly on that tick, the axis
+//! runs 4 % of its length further, so that a series there is not drawn under the frame.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -849,7 +850,8 @@ fn nice_step(raw: f64) -> f64 {
     m * base
 }
 
-/// Pad a degenerate extent, then round outwards to ticks.
+/// Pad a degenerate extent, then round outwards to ticks (4 % further where the data end on a
+/// tick).
 fn nice_range(
     e: (f64, f64),
     scale: Scale,
@@ -878,6 +880,16 @@ fn nice_range(
             }
             if b < hi {
                 b += step;
+            }
+            // Data on a rounded end (a constant 0 beside a series that ends at 0, a step
+            // input's plateau) would be drawn under the frame: move that end out by 4 % of
+            // the range (the ticks stay on their nice values inside).
+            let margin = 0.04 * (b - a);
+            if (lo - a).abs() <= 1e-9 * step {
+                a -= margin;
+            }
+            if (b - hi).abs() <= 1e-9 * step {
+                b += margin;
             }
             (a, b, Some(step))
         }
