@@ -245,6 +245,14 @@ fn stall_limits_the_strip_lift() {
 /// The derivative table of a repository aircraft at α = 0, β = 0, zero controls (stability
 /// = body axes there), bodies removed (the comparison code has none).
 pub(crate) fn table_of(file: &str) -> crate::analysis::derivatives::DerivativesReport {
+    table_with(file, |_| {})
+}
+
+/// As [`table_of`], with `edit` applied to the surfaces first (lattice counts, say).
+fn table_with(
+    file: &str,
+    edit: impl Fn(&mut [Surface]),
+) -> crate::analysis::derivatives::DerivativesReport {
     use crate::analysis::derivatives::{derivatives, Point};
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("aircraft")
@@ -253,6 +261,7 @@ pub(crate) fn table_of(file: &str) -> crate::analysis::derivatives::DerivativesR
     if let crate::model::AeroModel::Surfaces(s) = &mut ac.aero {
         s.bodies.clear();
         s.solver = crate::model::SurfaceSolver::Vlm;
+        edit(&mut s.surfaces);
     }
     let v = match ac.condition.airspeed {
         crate::model::AirspeedSpec::Tas(v) => v,
@@ -383,17 +392,10 @@ fn aerosonde_against_aerosandbox() {
 /// yawing derivative, C_nr, instead (3 % of it).
 #[test]
 fn defaults_are_converged() {
-    use crate::analysis::derivatives::{derivatives, Point};
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("aircraft/lab4.toml");
-    let base = crate::input::vehicle::load_aircraft(&path).unwrap();
     let table = |span: usize, chord: usize| {
-        let mut ac = base.clone();
-        if let crate::model::AeroModel::Surfaces(s) = &mut ac.aero {
-            s.bodies.clear();
-            s.solver = crate::model::SurfaceSolver::Vlm;
-            for surf in &mut s.surfaces {
-                let wing = surf.role == SurfaceRole::Wing;
-                let n = if wing {
+        table_with("lab4.toml", |surfaces| {
+            for surf in surfaces {
+                let n = if surf.role == SurfaceRole::Wing {
                     mesh::DEFAULT_SPANWISE
                 } else {
                     mesh::DEFAULT_SPANWISE_TAIL
@@ -401,17 +403,7 @@ fn defaults_are_converged() {
                 surf.strips = Some(span * n);
                 surf.chordwise = Some(chord * mesh::DEFAULT_CHORDWISE);
             }
-        }
-        let model = super::super::AeroModel::new(&ac).unwrap();
-        let p = Point {
-            airspeed_m_s: 60.0,
-            altitude_m: ac.condition.altitude_m,
-            temperature_offset_k: 0.0,
-            alpha_rad: 0.0,
-            beta_rad: 0.0,
-            controls: Controls::default(),
-        };
-        derivatives(&ac, &model, &p).unwrap()
+        })
     };
     let d = table(1, 1);
     let checks: &[(&str, &str)] = &[
