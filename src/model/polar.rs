@@ -173,18 +173,26 @@ pub(crate) fn pchip_slope(x: &[f64], y: &[f64], k: usize) -> f64 {
 
 /// Value and derivative of the cubic Hermite interpolant of (x, y) on interval `k`
 /// (x_k ≤ t ≤ x_{k+1}), with the PCHIP slopes at its two ends.
+/// The cubic Hermite value at s = (t − x_k)/h ∈ [0, 1] of an interval of length h with end
+/// values y0, y1 and end slopes d0, d1: basis h00 = 2s³−3s²+1, h10 = s³−2s²+s,
+/// h01 = −2s³+3s², h11 = s³−s².
+#[inline]
+pub(crate) fn hermite(y0: f64, y1: f64, d0: f64, d1: f64, h: f64, s: f64) -> f64 {
+    let s2 = s * s;
+    let s3 = s2 * s;
+    (2.0 * s3 - 3.0 * s2 + 1.0) * y0
+        + (s3 - 2.0 * s2 + s) * h * d0
+        + (-2.0 * s3 + 3.0 * s2) * y1
+        + (s3 - s2) * h * d1
+}
+
 fn pchip_eval(x: &[f64], y: &[f64], k: usize, t: f64) -> (f64, f64) {
     let h = x[k + 1] - x[k];
     let s = (t - x[k]) / h;
     let (d0, d1) = (pchip_slope(x, y, k), pchip_slope(x, y, k + 1));
     let (y0, y1) = (y[k], y[k + 1]);
     let s2 = s * s;
-    let s3 = s2 * s;
-    // Hermite basis h00 = 2s³−3s²+1, h10 = s³−2s²+s, h01 = −2s³+3s², h11 = s³−s².
-    let v = (2.0 * s3 - 3.0 * s2 + 1.0) * y0
-        + (s3 - 2.0 * s2 + s) * h * d0
-        + (-2.0 * s3 + 3.0 * s2) * y1
-        + (s3 - s2) * h * d1;
+    let v = hermite(y0, y1, d0, d1, h, s);
     let dv = (6.0 * s2 - 6.0 * s) * (y0 - y1) / h
         + (3.0 * s2 - 4.0 * s + 1.0) * d0
         + (3.0 * s2 - 2.0 * s) * d1;

@@ -16,7 +16,7 @@
 //!   redistributed to its neighbours (their iteration is not done), so beyond the onset of
 //!   stall the result is an estimate.
 
-use crate::model::polar::{pchip_slope, OutOfRange, PolarSet};
+use crate::model::polar::{hermite, pchip_slope, OutOfRange, PolarSet};
 
 /// One polar's PCHIP in the form the hot loop wants: the Fritsch–Carlson slopes of c_l, c_d,
 /// c_m precomputed at every node (the numbers `Polar`'s own evaluation computes on each call,
@@ -64,7 +64,7 @@ impl FastPolar {
     }
 
     /// (c_l, c_d, c_m) at `t` inside the table: the interval of `polar::interval`, then the
-    /// Hermite cubic of `polar::pchip_eval` (value only).
+    /// Hermite cubic of `polar::pchip_eval` ([`hermite`], value only).
     #[inline]
     fn eval(&self, t: f64) -> [f64; 3] {
         let x = &self.x;
@@ -79,16 +79,9 @@ impl FastPolar {
         }
         let h = x[k + 1] - x[k];
         let s = (t - x[k]) / h;
-        let s2 = s * s;
-        let s3 = s2 * s;
         [0, 1, 2].map(|q| {
             let (y, d) = (&self.y[q], &self.d[q]);
-            let (d0, d1) = (d[k], d[k + 1]);
-            let (y0, y1) = (y[k], y[k + 1]);
-            (2.0 * s3 - 3.0 * s2 + 1.0) * y0
-                + (s3 - 2.0 * s2 + s) * h * d0
-                + (-2.0 * s3 + 3.0 * s2) * y1
-                + (s3 - s2) * h * d1
+            hermite(y[k], y[k + 1], d[k], d[k + 1], h, s)
         })
     }
 }
